@@ -20,8 +20,11 @@ from pathlib import Path
 from types import MappingProxyType
 from typing import Any, NoReturn
 
+import numpy as np
+
 from firedevs.errors import ScenarioError
 from firedevs.fire import FireInputError, FuelMoisture, SpreadOptions, get_fuel_model
+from firedevs.gis import NO_FUEL, Landscape
 
 
 class Form(enum.Enum):
@@ -94,6 +97,8 @@ class Scenario:
     until_s: float | None = None
     report_times_s: tuple[float, ...] = ()
     length_to_breadth: float | None = None
+    #: Per-cell layers; None means the uniform fuel and terrain above on `grid`.
+    landscape: Landscape | None = None
 
     def __post_init__(self) -> None:
         # Normalise as well as check: ints and floats of the right Python type, tuples, angles in [0, 360),
@@ -119,6 +124,21 @@ class Scenario:
     def spread_options(self) -> SpreadOptions:
         """The fire package's options for this scenario: its length-to-breadth override, else the defaults."""
         return SpreadOptions(length_to_breadth=self.length_to_breadth)
+
+    def cell_landscape(self) -> Landscape:
+        """The per-cell layers the models run on: the scenario's landscape, or its uniform fuel and
+        terrain (broadcast, no memory per cell) with the `nonflammable` cells given no fuel."""
+        if self.landscape is not None:
+            return self.landscape
+        grid, terrain = self.grid, self.terrain
+        uniform = Landscape.uniform(grid.rows, grid.cols, grid.cell_size_m, self.fuel_model, terrain.slope_deg,
+                                    terrain.aspect_deg)  # fmt: skip
+        if not self.nonflammable:
+            return uniform
+        fuel = np.full((grid.rows, grid.cols), self.fuel_model, dtype=np.int16)
+        rows, cols = zip(*self.nonflammable)
+        fuel[list(rows), list(cols)] = NO_FUEL
+        return replace(uniform, fuel=fuel)
 
     @property
     def cells(self) -> int:
