@@ -82,15 +82,19 @@ _MAX_CELLS = 2**31 - 1
 _MAX_WIND_MPS = 150.0
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class Scenario:
-    """One wildfire simulation: uniform fuel, moisture and terrain; a wind stream; the igniter's list."""
+    """One wildfire simulation: a landscape, uniform moisture, a wind stream and the igniter's list.
+
+    The landscape is either uniform (`grid`, `fuel_model` and `terrain`) or per cell (`landscape`, whose
+    layers give the grid; then `fuel_model` and `terrain` stay None and `grid`, if given, must match it).
+    """
 
     name: str
-    grid: Grid
-    fuel_model: int
+    grid: Grid | None = None
+    fuel_model: int | None = None
     moisture: FuelMoisture
-    terrain: Terrain
+    terrain: Terrain | None = None
     weather: tuple[WeatherEntry, ...]
     ignitions: tuple[Ignition, ...]
     nonflammable: tuple[tuple[int, int], ...] = ()
@@ -106,11 +110,14 @@ class Scenario:
         if not isinstance(self.name, str) or not _NAME.fullmatch(self.name):
             _fail("name", f"must be 1 to 64 letters, digits, '.', '_' or '-', not starting with '.', '_' "
                           f"or '-', got {_describe(self.name)}")  # fmt: skip
-        grid = _grid(self.grid)
+        if self.landscape is None:
+            grid = _grid(self.grid)
+            _set(self, "fuel_model", _fuel(self.fuel_model))
+            _set(self, "terrain", _terrain(self.terrain))
+        else:
+            grid = _landscape_grid(self.landscape, self.grid, self.fuel_model, self.terrain)
         _set(self, "grid", grid)
-        _set(self, "fuel_model", _fuel(self.fuel_model))
         _set(self, "moisture", _moisture(self.moisture))
-        _set(self, "terrain", _terrain(self.terrain))
         _set(self, "weather", _weather(self.weather))
         nonflammable = _cells(self.nonflammable, grid)
         _set(self, "nonflammable", nonflammable)
@@ -128,17 +135,17 @@ class Scenario:
     def cell_landscape(self) -> Landscape:
         """The per-cell layers the models run on: the scenario's landscape, or its uniform fuel and
         terrain (broadcast, no memory per cell) with the `nonflammable` cells given no fuel."""
-        if self.landscape is not None:
-            return self.landscape
-        grid, terrain = self.grid, self.terrain
-        uniform = Landscape.uniform(grid.rows, grid.cols, grid.cell_size_m, self.fuel_model, terrain.slope_deg,
-                                    terrain.aspect_deg)  # fmt: skip
+        landscape = self.landscape
+        if landscape is None:
+            grid, terrain = self.grid, self.terrain
+            landscape = Landscape.uniform(grid.rows, grid.cols, grid.cell_size_m, self.fuel_model,
+                                          terrain.slope_deg, terrain.aspect_deg)  # fmt: skip
         if not self.nonflammable:
-            return uniform
-        fuel = np.full((grid.rows, grid.cols), self.fuel_model, dtype=np.int16)
+            return landscape
+        fuel = np.array(landscape.fuel, dtype=np.result_type(landscape.fuel.dtype, np.int16))
         rows, cols = zip(*self.nonflammable)
         fuel[list(rows), list(cols)] = NO_FUEL
-        return replace(uniform, fuel=fuel)
+        return replace(landscape, fuel=fuel)
 
     @property
     def cells(self) -> int:
@@ -210,6 +217,21 @@ def _grid(grid: object) -> Grid:
     if checked.rows * checked.cols > _MAX_CELLS:
         _fail("[grid]", f"rows x cols must be at most {_MAX_CELLS:,} cells, got {checked.rows * checked.cols:,}")
     return checked
+
+
+def _landscape_grid(landscape: object, grid: object, fuel_model: object, terrain: object) -> Grid:
+    """The grid of a per-cell landscape; a uniform fuel or terrain beside it would be ignored, so it is refused."""
+    if not isinstance(landscape, Landscape):
+        _fail("[landscape]", f"must be a Landscape, got {_describe(landscape)}")
+    if fuel_model is not None:
+        _fail("[fuel]", "a scenario with a [landscape] takes its fuel from the landscape's fuel layer")
+    if terrain is not None:
+        _fail("[terrain]", "a scenario with a [landscape] takes its slope and aspect from the landscape's layers")
+    derived = _grid(Grid(landscape.rows, landscape.cols, landscape.cell_size_m))
+    if grid is not None and grid != derived:
+        _fail("[grid]", f"a scenario with a [landscape] takes its grid from the landscape's rasters "
+                        f"({derived}), got {_describe(grid)}")  # fmt: skip
+    return derived
 
 
 def _fuel(code: object) -> int:
