@@ -22,6 +22,7 @@ class BehaveResult:
     ros_max_mps: float
     direction_deg: float
     backing_mps: float
+    midflame_mps: float
 
     @property
     def length_to_breadth(self) -> float:
@@ -56,16 +57,27 @@ def _si_outputs() -> pyrothermel.UnitsPreset:
 
 
 def behave_surface_fire(
-    model: FuelModel, moisture: FuelMoisture, wind_mps: float, wind_from_deg: float, slope_deg: float, aspect_deg: float
+    model: FuelModel,
+    moisture: FuelMoisture,
+    wind_mps: float,
+    wind_from_deg: float,
+    slope_deg: float,
+    aspect_deg: float,
+    wind_mode: str = "direct_midflame",
 ) -> BehaveResult:
-    """behave's head-fire rate, direction and backing rate for one cell, midflame wind, no wind limit."""
+    """behave's head-fire rate, direction, backing rate and midflame wind for one cell, with Rothermel's wind limit.
+
+    `wind_mode` is pyrothermel's: "direct_midflame", or "twenty_foot" / "ten_meter", for which behave derives
+    the midflame wind itself; with no canopy cover that is the unsheltered factor of the fuel bed depth.
+    """
     scenario = pyrothermel.MoistureScenario(
         moisture.dead_1h, moisture.dead_10h, moisture.dead_100h, moisture.live_herb, moisture.live_woody
     )
     run = pyrothermel.PyrothermelRun(
         _us_model(model), scenario, wind_mps, units_preset=_si_outputs(),
-        wind_direction=wind_from_deg, slope=slope_deg, aspect=aspect_deg,
+        wind_input_mode=wind_mode, wind_direction=wind_from_deg, slope=slope_deg, aspect=aspect_deg,
+        canopy_cover=0.0, canopy_height=0.0, canopy_ratio=0.0,
     )  # fmt: skip
     head = run.run_surface_fire_in_direction_of_max_spread()
     backing = run.run_surface_fire_in_direction_of_interest(head["direction"] + 180.0)["spread_rate"]
-    return BehaveResult(head["spread_rate"], head["direction"], backing)
+    return BehaveResult(head["spread_rate"], head["direction"], backing, head["midflame_windspeed"])

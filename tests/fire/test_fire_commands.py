@@ -1,10 +1,13 @@
-"""`firedevs rothermel` and `firedevs fuels` through the dispatcher."""
+"""`firedevs rothermel` and `firedevs fuels` through the dispatcher; the wind and fuel options against behave."""
 
 import json
 
 import pytest
 
 from firedevs.cli import main
+from firedevs.fire import FUEL_MODELS, FuelMoisture
+
+from .behave_reference import behave_surface_fire
 
 PAPER = ["rothermel", "--fuel", "1", "--m1h", "0.03", "--wind", "1.0", "--wind-from", "0", "--slope", "16.7", "--aspect", "0"]
 
@@ -12,7 +15,10 @@ PAPER = ["rothermel", "--fuel", "1", "--m1h", "0.03", "--wind", "1.0", "--wind-f
 def test_json_holds_one_object(capsys: pytest.CaptureFixture[str]) -> None:
     assert main([*PAPER, "--lw", "1.5", "--json"]) == 0
     report = json.loads(capsys.readouterr().out)
-    assert set(report) == {"ros_max_mps", "direction_deg", "effective_wind_mps", "length_to_breadth", "directions"}
+    assert set(report) == {
+        "ros_max_mps", "direction_deg", "effective_wind_mps", "midflame_wind_mps", "wind_limited",
+        "length_to_breadth", "directions",
+    }  # fmt: skip
     # The paper's printed values, to their printed precision.
     assert report["ros_max_mps"] == pytest.approx(0.26, abs=0.005)
     assert report["direction_deg"] == pytest.approx(180.0, abs=1e-9)
@@ -47,6 +53,9 @@ def test_nonburnable_delays_are_null(capsys: pytest.CaptureFixture[str]) -> None
         (["--slope", "95"], "--slope"),
         (["--wind", "-1"], "--wind"),
         (["--lw", "0.5"], "--lw"),
+        (["--wind-height", "20ft", "--waf", "1.2"], "--waf"),
+        (["--wind-height", "10m", "--waf", "-0.1"], "--waf"),
+        (["--waf", "0.4"], "--waf"),  # a factor given for a wind that is already midflame
     ],
 )
 def test_bad_input_exits_non_zero_naming_the_flag(change: list, flag: str, capsys: pytest.CaptureFixture[str]) -> None:
@@ -62,3 +71,93 @@ def test_fuels_lists_all(capsys: pytest.CaptureFixture[str]) -> None:
     assert len(listed) == 13 + 9 + 40
     assert main(["fuels"]) == 0
     assert "GR2" in capsys.readouterr().out
+
+
+# --- The wind and fuel options, each against behave (pyrothermel 0.1.4) where behave has it -------------
+
+# Scott and Burgan's (2005, p. 12) D2L2 moistures: dynamic models are then partly cured (herbs at 60 %).
+MOISTURE = FuelMoisture(0.06, 0.07, 0.08, 0.60, 0.90)
+MOISTURE_FLAGS = ["--m1h", "0.06", "--m10h", "0.07", "--m100h", "0.08", "--mherb", "0.60", "--mwoody", "0.90"]
+# Grass, brush, a dynamic grass, a dynamic grass-shrub, timber litter: fuel beds 0.2 to 6 ft deep.
+CODES = (1, 4, 102, 122, 165, 186)
+# 0.1 %, the agreement test_behave_agreement holds the library to; these runs add only the wind conversion.
+RTOL = 1e-3
+BEHAVE = ["--herb-transfer", "behaveplus"]  # behave's transfer (see test_behave_agreement)
+
+
+def _report(capsys: pytest.CaptureFixture[str], code: int, wind: float, *flags: str) -> dict:
+    argv = ["rothermel", "--fuel", str(code), *MOISTURE_FLAGS, "--wind", str(wind), "--wind-from", "30",
+            "--slope", "12", "--aspect", "150", *flags, "--json"]  # fmt: skip
+    assert main(argv) == 0
+    return json.loads(capsys.readouterr().out)
+
+
+@pytest.mark.parametrize("code", CODES)
+@pytest.mark.parametrize(("height", "behave_mode"), [("20ft", "twenty_foot"), ("10m", "ten_meter")])
+def test_wind_height_agrees_with_behave(code: int, height: str, behave_mode: str, capsys) -> None:
+    # behave derives the unsheltered factor of the depth and the 10-m/20-ft ratio itself: a wrong factor of
+    # Albini and Baughman, a 10-m wind taken as 20-ft, or a multiplication by 1.15 fails here.
+    wind = 4.0
+    ours = _report(capsys, code, wind, "--wind-height", height, *BEHAVE)
+    theirs = behave_surface_fire(FUEL_MODELS[code], MOISTURE, wind, 30.0, 12.0, 150.0, wind_mode=behave_mode)
+    assert ours["midflame_wind_mps"] == pytest.approx(theirs.midflame_mps, rel=RTOL)
+    assert ours["ros_max_mps"] == pytest.approx(theirs.ros_max_mps, rel=RTOL)
+    assert ours["direction_deg"] == pytest.approx(theirs.direction_deg, abs=0.36)
+
+
+@pytest.mark.parametrize("code", CODES)
+def test_given_waf_agrees_with_behave(code: int, capsys) -> None:
+    # pyrothermel cannot take a surface WAF, so behave gets the midflame wind the factor implies; a factor
+    # ignored (the depth's used instead) or applied twice fails.
+    wind, waf = 5.0, 0.25
+    for height, to_twenty_foot in (("20ft", 1.0), ("10m", 1.0 / 1.15)):
+        ours = _report(capsys, code, wind, "--wind-height", height, "--waf", str(waf), *BEHAVE)
+        midflame = wind * to_twenty_foot * waf
+        theirs = behave_surface_fire(FUEL_MODELS[code], MOISTURE, midflame, 30.0, 12.0, 150.0)
+        assert ours["midflame_wind_mps"] == pytest.approx(midflame, rel=1e-12)  # two multiplications
+        assert ours["ros_max_mps"] == pytest.approx(theirs.ros_max_mps, rel=RTOL)
+
+
+@pytest.mark.parametrize("code", [1, 8, 101, 181])
+def test_wind_limit_on_agrees_with_behave_and_off_lifts_it(code: int, capsys) -> None:
+    # behave applies Rothermel's cap; at 10 m/s midflame each of these fuel beds is past it.
+    wind = 10.0
+    on = _report(capsys, code, wind, *BEHAVE)
+    theirs = behave_surface_fire(FUEL_MODELS[code], MOISTURE, wind, 30.0, 12.0, 150.0)
+    assert on["wind_limited"] and on["ros_max_mps"] == pytest.approx(theirs.ros_max_mps, rel=RTOL)
+    off = _report(capsys, code, wind, "--wind-limit", "off", *BEHAVE)
+    assert not off["wind_limited"] and off["effective_wind_mps"] > on["effective_wind_mps"]
+    assert off["ros_max_mps"] > on["ros_max_mps"] * (1.0 + RTOL)
+    # Below the cap the switch changes nothing, and behave agrees with both.
+    calm = 0.3
+    below_on, below_off = _report(capsys, code, calm, *BEHAVE), _report(capsys, code, calm, "--wind-limit", "off", *BEHAVE)
+    theirs = behave_surface_fire(FUEL_MODELS[code], MOISTURE, calm, 30.0, 12.0, 150.0)
+    assert not below_on["wind_limited"] and below_on == below_off
+    assert below_off["ros_max_mps"] == pytest.approx(theirs.ros_max_mps, rel=RTOL)
+
+
+@pytest.mark.parametrize("code", [101, 102, 122, 161])
+def test_herb_transfer(code: int, capsys) -> None:
+    theirs = behave_surface_fire(FUEL_MODELS[code], MOISTURE, 2.0, 30.0, 12.0, 150.0)
+    behaveplus = _report(capsys, code, 2.0, "--herb-transfer", "behaveplus")
+    assert behaveplus["ros_max_mps"] == pytest.approx(theirs.ros_max_mps, rel=RTOL)
+    # The default is Scott and Burgan's line (FlamMap's, see test_flammap_validation); at 60 % herb moisture
+    # it cures 66.7 % of the herbs where BehavePlus's cures 66.7 % + 0.07 points, a difference behave shows.
+    default = _report(capsys, code, 2.0)
+    assert default == _report(capsys, code, 2.0, "--herb-transfer", "scott-burgan-2005")
+    assert default["ros_max_mps"] != pytest.approx(theirs.ros_max_mps, rel=1e-6)
+    assert default["ros_max_mps"] == pytest.approx(theirs.ros_max_mps, rel=2e-2)
+
+
+def test_table_shows_midflame_wind_and_limit(capsys) -> None:
+    assert main(["rothermel", "--fuel", "1", "--m1h", "0.06", "--wind", "10"]) == 0
+    out = capsys.readouterr().out
+    assert "midflame wind speed" in out and "(at the wind limit)" in out
+
+
+@pytest.mark.parametrize("flag", [["--wind-height", "2m"], ["--wind-limit", "yes"], ["--herb-transfer", "behave"]])
+def test_unknown_choice_exits_2(flag: list, capsys) -> None:
+    with pytest.raises(SystemExit) as exit_info:
+        main([*PAPER, *flag])
+    assert exit_info.value.code == 2
+    assert flag[0] in capsys.readouterr().err

@@ -99,6 +99,23 @@ def test_twenty_foot_wind_uses_the_adjustment_factor() -> None:
     assert unsheltered.midflame_wind_mps == pytest.approx(0.36 * 2.5, abs=0.005 * 2.5)
 
 
+def test_ten_metre_wind_is_the_twenty_foot_one_times_1_15() -> None:
+    # A 10-m wind of 1.15 U is a 20-ft wind of U (Turner and Lawson 1978); only rounding separates them.
+    for factor in (None, 0.4):
+        ten = SpreadOptions(wind_height=WindHeight.TEN_METRE, wind_adjustment_factor=factor)
+        twenty = SpreadOptions(wind_height=WindHeight.TWENTY_FOOT, wind_adjustment_factor=factor)
+        at_ten = surface_fire(102, DRY, 1.15 * 3.0, 0.0, 10.0, 90.0, ten)
+        at_twenty = surface_fire(102, DRY, 3.0, 0.0, 10.0, 90.0, twenty)
+        assert at_ten.midflame_wind_mps == pytest.approx(at_twenty.midflame_wind_mps, rel=1e-14)
+        assert at_ten.ros_max_mps == pytest.approx(at_twenty.ros_max_mps, rel=1e-12)
+
+
+def test_adjustment_factor_with_a_midflame_wind_is_refused() -> None:
+    # A factor the calculation would silently ignore is a mistake in the caller's options.
+    with pytest.raises(OutOfRangeError, match="wind_adjustment_factor"):
+        SpreadOptions(wind_adjustment_factor=0.4)
+
+
 @pytest.mark.parametrize(
     ("call", "argument"),
     [

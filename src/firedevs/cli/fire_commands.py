@@ -12,7 +12,9 @@ from firedevs.fire import (
     FUEL_MODELS,
     FireInputError,
     FuelMoisture,
+    HerbaceousTransfer,
     SpreadOptions,
+    WindHeight,
     WindLimit,
     neighbour_angles_deg,
     surface_fire,
@@ -40,7 +42,10 @@ _FLAG = {
     "slope_deg": "--slope",
     "aspect_deg": "--aspect",
     "length_to_breadth": "--lw",
+    "wind_adjustment_factor": "--waf",
 }
+# `--wind-limit on` is Rothermel's (1972, eq. 87) cap, the one behave and FARSITE apply.
+_WIND_LIMITS = {"on": WindLimit.ROTHERMEL_1972, "off": WindLimit.NONE}
 
 
 class CommandInputError(FireInputError):
@@ -62,13 +67,36 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     rothermel.add_argument("--m100h", type=float, help="100-h dead moisture, fraction (default: m1h + 0.02)")
     rothermel.add_argument("--mherb", type=float, default=_DEFAULT_HERB, help="live herbaceous moisture (default: %(default)s)")
     rothermel.add_argument("--mwoody", type=float, default=_DEFAULT_WOODY, help="live woody moisture (default: %(default)s)")
-    rothermel.add_argument("--wind", type=float, required=True, help="midflame wind speed, m/s")
+    rothermel.add_argument("--wind", type=float, required=True, help="wind speed at --wind-height, m/s")
+    rothermel.add_argument(
+        "--wind-height",
+        choices=[h.value for h in WindHeight],
+        default=WindHeight.MIDFLAME.value,
+        help="where --wind was measured: midflame, 20 ft or 10 m (a 10-m wind is divided by 1.15 to give the "
+        "20-ft one, then the 20-ft wind times the wind adjustment factor is midflame) (default: %(default)s)",
+    )
+    rothermel.add_argument(
+        "--waf",
+        type=float,
+        help="wind adjustment factor, midflame / 20-ft wind, in [0, 1], for --wind-height 20ft or 10m (default: "
+        "Albini and Baughman's 1979 unsheltered factor of the fuel bed depth)",
+    )
     rothermel.add_argument("--wind-from", type=float, default=0.0, help="direction the wind blows from, degrees (default: 0)")
     rothermel.add_argument("--slope", type=float, default=0.0, help="slope, degrees in [0, 90) (default: 0)")
     rothermel.add_argument("--aspect", type=float, default=0.0, help="direction the slope faces, degrees (default: 0)")
     rothermel.add_argument("--lw", type=float, help="length-to-breadth ratio overriding the spec's eq. 3")
     rothermel.add_argument(
-        "--no-wind-limit", action="store_true", help="do not cap the effective wind at 0.9 I_R (Rothermel 1972)"
+        "--wind-limit",
+        choices=list(_WIND_LIMITS),
+        default="on",
+        help="cap the effective wind at 0.9 I_R ft/min (Rothermel 1972, eq. 87), as behave does (default: %(default)s)",
+    )
+    rothermel.add_argument(
+        "--herb-transfer",
+        choices=[t.value for t in HerbaceousTransfer],
+        default=HerbaceousTransfer.SCOTT_BURGAN_2005.value,
+        help="cured fraction of a dynamic model's live herbs: Scott and Burgan's (2005) line, or BehavePlus's "
+        "rounded 1.333 - 1.11 M (default: %(default)s)",
     )
     rothermel.add_argument("--json", action="store_true", help="print one JSON object instead of a table")
     rothermel.set_defaults(func=_run_rothermel)
@@ -89,7 +117,9 @@ def _run_rothermel(args: argparse.Namespace) -> int:
         return 0
     print(f"maximum spread rate   {report['ros_max_mps']:.4f} m/s")
     print(f"direction of maximum  {report['direction_deg']:.1f} deg from north")
-    print(f"effective wind speed  {report['effective_wind_mps']:.3f} m/s")
+    print(f"midflame wind speed   {report['midflame_wind_mps']:.3f} m/s")
+    limited = " (at the wind limit)" if report["wind_limited"] else ""
+    print(f"effective wind speed  {report['effective_wind_mps']:.3f} m/s{limited}")
     print(f"length-to-breadth     {report['length_to_breadth']:.3f}")
     print()
     print(f"{'to':<4}{'theta (deg)':>12}{'rate (m/s)':>12}{'% of max':>10}{'delay 1 m cell (s)':>20}")
@@ -109,8 +139,11 @@ def _rothermel_report(args: argparse.Namespace) -> dict:
         args.mwoody,
     )
     options = SpreadOptions(
+        wind_height=WindHeight(args.wind_height),
+        wind_adjustment_factor=args.waf,
+        wind_limit=_WIND_LIMITS[args.wind_limit],
         length_to_breadth=args.lw,
-        wind_limit=WindLimit.NONE if args.no_wind_limit else WindLimit.ROTHERMEL_1972,
+        herbaceous_transfer=HerbaceousTransfer(args.herb_transfer),
     )
     fire = surface_fire(args.fuel, moisture, args.wind, args.wind_from, args.slope, args.aspect, options)
     rates = fire.neighbour_rates()
@@ -120,6 +153,8 @@ def _rothermel_report(args: argparse.Namespace) -> dict:
         "ros_max_mps": fire.ros_max_mps,
         "direction_deg": fire.direction_deg,
         "effective_wind_mps": fire.effective_wind_mps,
+        "midflame_wind_mps": fire.midflame_wind_mps,
+        "wind_limited": fire.wind_limited,
         "length_to_breadth": fire.length_to_breadth,
         "directions": [
             {

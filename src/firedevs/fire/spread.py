@@ -2,7 +2,7 @@
 
 Conventions: directions in degrees clockwise from north; wind given as the direction it blows FROM; aspect
 as the direction the slope faces (downslope); slope in degrees; wind speeds in m/s (midflame unless the
-options say 20-ft); spread rates in m/s; moistures as fractions.
+options say 20-ft or 10-m); spread rates in m/s; moistures as fractions.
 """
 
 from __future__ import annotations
@@ -25,16 +25,21 @@ from firedevs.fire.wind_slope import combine_wind_and_slope, wind_adjustment_fac
 
 Array = NDArray[np.float64]
 
+# A 10-m open wind is 1.15 times the 20-ft wind of the same site (Turner and Lawson 1978, Canadian Forestry
+# Service BC-X-177): FARSITE's source divides 10-m winds by 1.15 (fsxwinpt.cpp) and so does behave.
+TEN_METRE_PER_TWENTY_FOOT_WIND = 1.15
+
 # behave caps the surface-fire length-to-breadth ratio at 8 (behave FireSize); the spec's eq. 3 has no cap
 # but exceeds 8 above about 8.5 m/s of effective wind, far outside the data it was fitted to.
 DEFAULT_MAX_LENGTH_TO_BREADTH = 8.0
 
 
 class WindHeight(Enum):
-    """Where the given wind speed was measured."""
+    """Where the given wind speed was measured: at midflame height, 20 ft (6.1 m) or 10 m above the vegetation."""
 
     MIDFLAME = "midflame"
     TWENTY_FOOT = "20ft"
+    TEN_METRE = "10m"
 
 
 class WindLimit(Enum):
@@ -62,8 +67,9 @@ _CURING = {
 class SpreadOptions:
     """Options of the spread calculation.
 
-    `wind_adjustment_factor` turns a 20-ft wind into a midflame wind; None means the unsheltered factor of the
-    fuel depth.  `length_to_breadth` overrides the spec's eq. 3; `max_length_to_breadth` (None: no cap)
+    `wind_adjustment_factor` turns a 20-ft wind into a midflame wind (a 10-m wind is first divided by 1.15);
+    None means the unsheltered factor of the fuel depth (Albini and Baughman 1979).  It is refused with a
+    midflame wind, which it cannot apply to.  `length_to_breadth` overrides the spec's eq. 3; `max_length_to_breadth` (None: no cap)
     bounds eq. 3.
     """
 
@@ -77,6 +83,10 @@ class SpreadOptions:
     def __post_init__(self) -> None:
         if self.wind_adjustment_factor is not None:
             checked("wind_adjustment_factor", self.wind_adjustment_factor, low=0.0, high=1.0)
+            if self.wind_height is WindHeight.MIDFLAME:
+                raise OutOfRangeError(
+                    "wind_adjustment_factor", "applies to a 20-ft or 10-m wind, but the wind is already midflame"
+                )
         if self.max_length_to_breadth is not None:
             checked("max_length_to_breadth", self.max_length_to_breadth, low=1.0)
         if self.length_to_breadth is not None:
@@ -195,6 +205,22 @@ def surface_fire_grid(
     return _spread(fuelbed, depths[index], moisture, wind_speed_mps, wind_from_deg, slope_deg, aspect_deg, options)
 
 
+def midflame_wind_mps(wind_speed_mps: ArrayLike, fuel_depth_m: ArrayLike, options: SpreadOptions) -> Array:
+    """The midflame wind (m/s) of a wind measured at `options.wind_height` over fuel beds `fuel_depth_m` deep.
+
+    A 10-m wind becomes a 20-ft wind divided by 1.15, then a 20-ft wind becomes midflame times the wind
+    adjustment factor: the one given, or else Albini and Baughman's (1979) unsheltered factor of the depth.
+    """
+    wind = np.asarray(wind_speed_mps, dtype=float)
+    if options.wind_height is WindHeight.MIDFLAME:
+        return wind
+    if options.wind_height is WindHeight.TEN_METRE:
+        wind = wind / TEN_METRE_PER_TWENTY_FOOT_WIND
+    factor = options.wind_adjustment_factor
+    waf = wind_adjustment_factor_unsheltered(fuel_depth_m) if factor is None else np.asarray(factor, dtype=float)
+    return wind * waf
+
+
 def _spread(
     fuelbed: rothermel.Fuelbed,
     depth_m: Array,
@@ -213,13 +239,7 @@ def _spread(
         raise OutOfRangeError("moisture", f"must be a FuelMoisture, got {type(moisture).__name__}")
     moistures = np.stack(np.broadcast_arrays(*moisture.arrays()), axis=-1)
 
-    if options.wind_height is WindHeight.TWENTY_FOOT:
-        factor = options.wind_adjustment_factor
-        waf = wind_adjustment_factor_unsheltered(depth_m) if factor is None else np.asarray(factor, dtype=float)
-        midflame = wind * waf
-    else:
-        midflame = wind
-
+    midflame = midflame_wind_mps(wind, depth_m, options)
     response = rothermel.fuelbed_response(fuelbed, moistures, _CURING[options.herbaceous_transfer])
     sigma, rel = response.sigma_per_ft, response.relative_packing_ratio
     phi_w = rothermel.wind_factor(midflame / units.MPS_PER_FT_MIN, sigma, rel)
