@@ -66,3 +66,7 @@ def slope_degrees_to_percent(degrees: ArrayLike) -> NDArray[np.float64]:
 def slope_percent_to_degrees(percent: ArrayLike) -> NDArray[np.float64]:
     """A slope in percent (rise over run times 100) to an angle in degrees."""
     return rad_to_deg(np.arctan(np.asarray(percent, dtype=float) / 100.0))
+
+# The surveyor's (Gunter's) chain of 66 ft: FlamMap and FARSITE give spread rates in chains per hour.
+M_PER_CHAIN = 66.0 * M_PER_FT
+MPS_PER_CHAIN_H = M_PER_CHAIN / S_PER_H
