@@ -151,6 +151,7 @@ class Comparison:
     """firedevs against FlamMap for one reading of the inputs; rasters (rows, cols), NaN off the compared cells."""
 
     reading: Reading
+    ours_ch_h: NDArray[np.float64]  # our maximum spread rate, chains per hour, on every cell with inputs
     ratio: NDArray[np.float64]  # our rate / FlamMap's, on surface-fire cells
     surface: NDArray[np.bool_]
     direction_error_deg: NDArray[np.float64]  # ours - FlamMap's, in (-180, 180], on surface cells with a slope
@@ -201,6 +202,7 @@ def compare(layers: Layers, reading: Reading = FLAMMAP_READING) -> Comparison:
     error = np.mod(ours_direction - flammap_deg + 180.0, 360.0) - 180.0
     return Comparison(
         reading,
+        ours_ch_h,
         ratio,
         surface,
         np.where(surface & sloped, error, np.nan),

@@ -44,6 +44,17 @@ def test_rates_agree_on_every_surface_fire_cell(flammap: validation.Comparison) 
     assert flammap.median_ratio == pytest.approx(1.0, abs=RATE_RTOL)
 
 
+def test_cells_flammap_does_not_burn_are_our_nonburnable_ones(
+    layers: validation.Layers, flammap: validation.Comparison
+) -> None:
+    # Fire type 0 on a cell with inputs is a nonburnable fuel (91-99) for FlamMap; our rate must be 0 there
+    # and positive on every other cell with inputs (crown-fire cells included: a surface fire runs first).
+    no_fire = layers.valid & (layers.flammap_fire_type == 0)
+    assert no_fire.sum() == 5_580
+    assert np.all(flammap.ours_ch_h[no_fire] == 0.0)
+    assert np.all(flammap.ours_ch_h[layers.valid & ~no_fire] > 0.0)
+
+
 def test_residual_is_farsite_constants(layers: validation.Layers) -> None:
     # FARSITE's 0.04591 lb/ft^2 per ton/acre and its survey-foot round trip account for all but float32.
     # An error in our Rothermel arithmetic of more than 5e-7 anywhere on this landscape fails here.
