@@ -2,14 +2,14 @@
 
     python -m benchmarks.flammap_validation [--data DIR] [--png docs/img/flammap-ratio.png]
 
-FlamMap 6 computed the basic fire behaviour of every cell of ``landfire-worcester-vt`` (reference data,
-``/work/shared/data/README.md``) with the Scott and Burgan 40 fuels ``LC22_F40_230``, no wind and fuel
+FlamMap 6 computed the basic fire behaviour of every cell of ``landfire-worcester-vt`` (the shared reference
+data, described in its README.md) with the Scott and Burgan 40 fuels ``LC22_F40_230``, no wind and fuel
 moistures 6/8/10/75/60 %, reading the landscape from an LCP file (``flammap-outputs/run1_log.txt``).
 This script computes the same cells with ``firedevs.fire.surface_fire_grid`` from the LANDFIRE GeoTIFFs and
 compares the maximum spread rate with FlamMap's ``ROS_ch_hr.tif`` on the cells its ``fire_type.tif`` calls
 surface fire (1), and the direction of maximum spread with ``max_spread_direction_radians.tif`` where the
-slope is not zero.  It prints the table for three readings of the inputs (FlamMap's, and the two it rules
-out) and writes a map of the ratio of the rates.
+slope is not zero.  It prints the table for four readings of the inputs (FlamMap's, two it rules out, and
+FlamMap's with FARSITE's rounded constants) and writes a map of the ratio of the rates.
 
 How FlamMap read its inputs, and so how they are read here:
 - Slope.  An LCP file stores whole numbers, and FARSITE and FlamMap keep a cell's slope as a whole number of
@@ -34,11 +34,9 @@ from __future__ import annotations
 import argparse
 import os
 import sys
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from enum import Enum
 from pathlib import Path
-
-import dataclasses
 
 import numpy as np
 import rasterio
@@ -183,13 +181,11 @@ def compare(layers: Layers, reading: Reading = FLAMMAP_READING) -> Comparison:
         else units.slope_percent_to_degrees(slope_percent)
     )
     options = SpreadOptions(herbaceous_transfer=reading.herbaceous_transfer)
-    fire = surface_fire_grid(
-        layers.fuel[cells], FLAMMAP_MOISTURE, FLAMMAP_WIND_MPS, 0.0, slope_deg, lcp_aspect_deg(layers.aspect_deg[cells]),
-        options,
-    )  # fmt: skip
+    fuel, aspect_deg = layers.fuel[cells], lcp_aspect_deg(layers.aspect_deg[cells])
+    fire = surface_fire_grid(fuel, FLAMMAP_MOISTURE, FLAMMAP_WIND_MPS, 0.0, slope_deg, aspect_deg, options)
     rate_mps = fire.ros_max_mps
     if reading.farsite_constants:
-        rate_mps = _rate_with_farsite_constants(layers.fuel[cells], slope_deg, options)
+        rate_mps = _rate_with_farsite_constants(fuel, slope_deg, options)
     ours_ch_h = np.full(layers.fuel.shape, np.nan)
     ours_ch_h[cells] = rate_mps / units.MPS_PER_CHAIN_H
     ours_direction = np.full(layers.fuel.shape, np.nan)
@@ -219,7 +215,7 @@ def _rate_with_farsite_constants(fuel: NDArray, slope_deg: NDArray, options: Spr
     rates = np.empty(pairs.shape[1])
     for k, (code, slope) in enumerate(pairs.T):
         model = FUEL_MODELS[int(code)]
-        scaled = dataclasses.replace(
+        scaled = replace(
             model, **{name: getattr(model, name) * load_scale for name in (
                 "load_1h_kg_m2", "load_10h_kg_m2", "load_100h_kg_m2", "load_live_herb_kg_m2", "load_live_woody_kg_m2")},
         )  # fmt: skip
@@ -308,8 +304,8 @@ def main(argv: list[str] | None = None) -> int:
     comparisons = [compare(layers, reading) for reading in READINGS]
     width = max(len(c.reading.label) for c in comparisons) + 2
     print(f"{LANDSCAPE}: {int(comparisons[0].surface.sum())} cells of surface fire in FlamMap")
-    print(f"{'reading of the inputs':<{width}}{'median ratio':>14}" + "".join(f"{f'<= {t:.1%}':>10}" for t in THRESHOLDS)
-          + f"{'largest |r-1|':>15}")  # fmt: skip
+    shares_header = "".join(f"{f'<= {t:.1%}':>10}" for t in THRESHOLDS)
+    print(f"{'reading of the inputs':<{width}}{'median ratio':>14}{shares_header}{'largest |r-1|':>15}")
     for c in comparisons:
         shares = "".join(f"{c.within(t):>10.4%}" for t in THRESHOLDS)
         print(f"{c.reading.label:<{width}}{c.median_ratio:>14.7f}{shares}{c.largest_deviation:>15.2e}")

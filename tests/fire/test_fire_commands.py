@@ -130,7 +130,8 @@ def test_wind_limit_on_agrees_with_behave_and_off_lifts_it(code: int, capsys) ->
     assert off["ros_max_mps"] > on["ros_max_mps"] * (1.0 + RTOL)
     # Below the cap the switch changes nothing, and behave agrees with both.
     calm = 0.3
-    below_on, below_off = _report(capsys, code, calm, *BEHAVE), _report(capsys, code, calm, "--wind-limit", "off", *BEHAVE)
+    below_on = _report(capsys, code, calm, *BEHAVE)
+    below_off = _report(capsys, code, calm, "--wind-limit", "off", *BEHAVE)
     theirs = behave_surface_fire(FUEL_MODELS[code], MOISTURE, calm, 30.0, 12.0, 150.0)
     assert not below_on["wind_limited"] and below_on == below_off
     assert below_off["ros_max_mps"] == pytest.approx(theirs.ros_max_mps, rel=RTOL)

@@ -69,8 +69,8 @@ class SpreadOptions:
 
     `wind_adjustment_factor` turns a 20-ft wind into a midflame wind (a 10-m wind is first divided by 1.15);
     None means the unsheltered factor of the fuel depth (Albini and Baughman 1979).  It is refused with a
-    midflame wind, which it cannot apply to.  `length_to_breadth` overrides the spec's eq. 3; `max_length_to_breadth` (None: no cap)
-    bounds eq. 3.
+    midflame wind, which it cannot apply to.  `length_to_breadth` overrides the spec's eq. 3;
+    `max_length_to_breadth` (None: no cap) bounds eq. 3.
     """
 
     wind_height: WindHeight = WindHeight.MIDFLAME
