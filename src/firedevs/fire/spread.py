@@ -28,6 +28,10 @@ Array = NDArray[np.float64]
 # behave caps the surface-fire length-to-breadth ratio at 8 (behave FireSize); the spec's eq. 3 has no cap
 # but exceeds 8 above about 8.5 m/s of effective wind, far outside the data it was fitted to.
 DEFAULT_MAX_LENGTH_TO_BREADTH = 8.0
+# Flame residence time t_r = 384 / sigma minutes, sigma the fuel bed's characteristic SAV in 1/ft (Anderson
+# 1969, USDA FS Research Paper INT-69; used by Rothermel 1972 and Albini 1976 for the heat per unit area
+# H_A = I_R t_r and Byram's fireline intensity I_B = H_A R).
+RESIDENCE_TIME_MIN_FT = 384.0
 
 
 class WindHeight(Enum):
@@ -95,6 +99,10 @@ class SurfaceFire:
     ros_no_wind_no_slope_mps: Array
     reaction_intensity_kw_m2: Array
     wind_limited: NDArray[np.bool_]
+    #: Heat released per unit area while the front passes, H_A = I_R t_r, t_r = 384 / sigma min (kJ/m^2).
+    heat_per_unit_area_kj_m2: Array
+    #: Byram's fireline intensity at the head, I_B = H_A R (kW/m).
+    fireline_intensity_kw_m: Array
 
     def neighbour_rates(self) -> Array:
         """Rates (m/s) toward N, NE, E, SE, S, SW, W, NW, shape (..., 8) (spec eqs. 1-2)."""
@@ -237,6 +245,11 @@ def _spread(
     effective_ft_min = np.where(limited, limit, effective_ft_min)
     phi_e = np.where(limited, rothermel.wind_factor(np.where(limited, limit, 0.0), sigma, rel), phi_e)
     ros_ft_min = response.no_wind_no_slope_ros_ft_min * (1.0 + phi_e)
+    # A fuel bed without fuel (sigma 0) releases no heat: 0, not a division by zero.
+    residence_min = np.where(sigma > 0.0, RESIDENCE_TIME_MIN_FT / np.where(sigma > 0.0, sigma, 1.0), 0.0)
+    heat_per_area_kj_m2 = response.reaction_intensity_btu_ft2_min * units.KW_M2_PER_BTU_FT2_MIN * (
+        residence_min * units.S_PER_MIN
+    )
 
     effective_mps = effective_ft_min * units.MPS_PER_FT_MIN
     if options.length_to_breadth is not None:
@@ -258,4 +271,6 @@ def _spread(
             response.reaction_intensity_btu_ft2_min * units.KW_M2_PER_BTU_FT2_MIN, shape
         ),
         wind_limited=np.broadcast_to(limited, shape),
+        heat_per_unit_area_kj_m2=np.broadcast_to(heat_per_area_kj_m2, shape),
+        fireline_intensity_kw_m=np.broadcast_to(heat_per_area_kj_m2 * ros_ft_min * units.MPS_PER_FT_MIN, shape),
     )
