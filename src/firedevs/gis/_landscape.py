@@ -7,10 +7,13 @@ that the forest models consume. Row 0 is the north edge, column 0 the west edge.
 from __future__ import annotations
 
 import enum
+import math
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
+from firedevs import units
 from firedevs.errors import InvalidInputError
 
 #: Fuel code of a cell with no fuel: nodata in any layer, or a barrier drawn by the user.
@@ -38,6 +41,50 @@ class GeoReference:
     transform: tuple[float, float, float, float, float, float]
     crs_wkt: str | None
 
+    @classmethod
+    def local(cls, rows: int, cell_size_m: float) -> GeoReference:
+        """A grid not placed on the Earth: x east from the west edge, y north from the south edge, in metres."""
+        return cls((cell_size_m, 0.0, 0.0, 0.0, -cell_size_m, rows * cell_size_m), None)
+
+    def cell_of(self, x: float, y: float) -> tuple[int, int]:
+        """(row, col) of the cell holding map point (x, y), which may lie outside the grid (north-up only)."""
+        a, b, c, d, e, f = self.transform
+        if b != 0.0 or d != 0.0:
+            raise InvalidInputError(f"georeference: a rotated transform {self.transform} is not north-up")
+        return math.floor((y - f) / e), math.floor((x - c) / a)
+
+    def centre_of(self, row: int, col: int) -> tuple[float, float]:
+        """Map (x, y) of the centre of cell (row, col)."""
+        a, b, c, d, e, f = self.transform
+        return c + a * (col + 0.5) + b * (row + 0.5), f + d * (col + 0.5) + e * (row + 0.5)
+
+
+@dataclass(frozen=True)
+class LandscapeSource:
+    """The files a landscape was read from, as absolute paths: an LCP file, or GeoTIFF layers.
+
+    Two scenarios naming the same files compare equal (their `Landscape` values, read twice, do not).
+    """
+
+    lcp: Path | None = None
+    fuel: Path | None = None
+    slope: Path | None = None
+    aspect: Path | None = None
+    slope_units: SlopeUnits | None = None
+    elevation: Path | None = None
+
+    def __post_init__(self) -> None:
+        geotiffs = (self.fuel, self.slope, self.aspect, self.slope_units)
+        if self.lcp is not None:
+            if any(value is not None for value in (*geotiffs, self.elevation)):
+                raise InvalidInputError("landscape source: an LCP file or GeoTIFF layers, not both")
+        elif any(value is None for value in geotiffs):
+            raise InvalidInputError("landscape source: GeoTIFF layers need fuel, slope, slope_units and aspect")
+        for name in ("lcp", "fuel", "slope", "aspect", "elevation"):
+            path = getattr(self, name)
+            if path is not None:
+                object.__setattr__(self, name, Path(path).absolute())  # frozen: this is its normalisation
+
 
 @dataclass(frozen=True, eq=False)
 class Landscape:
@@ -56,6 +103,8 @@ class Landscape:
     cell_size_m: float
     elevation_m: np.ndarray | None = None
     georef: GeoReference | None = None
+    #: The files it was read from; None for a landscape built in memory.
+    source: LandscapeSource | None = None
 
     def __post_init__(self) -> None:
         shape = np.shape(self.fuel)
@@ -86,6 +135,11 @@ class Landscape:
         """Boolean raster: True where the cell has no fuel or a nonburnable code."""
         fuel = np.asarray(self.fuel)
         return (fuel == NO_FUEL) | ((fuel >= NONBURNABLE_CODES.start) & (fuel < NONBURNABLE_CODES.stop))
+
+    def slope_deg_at(self, index: tuple[np.ndarray, np.ndarray]) -> np.ndarray:
+        """Slope in degrees (float64) of the cells (rows, cols) in `index` only."""
+        slope = np.asarray(self.slope[index], dtype=np.float64)
+        return slope if self.slope_units is SlopeUnits.DEGREES else units.slope_percent_to_degrees(slope)
 
     @classmethod
     def uniform(

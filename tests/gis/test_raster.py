@@ -1,0 +1,288 @@
+"""Reading landscapes from GeoTIFF layers and LCP files, and writing rasters: values, checks, errors."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+import rasterio
+from rasterio.crs import CRS
+from rasterio.transform import Affine
+
+from firedevs.errors import DataFileError
+from firedevs.gis import NO_FUEL, GeoReference, LandscapeSource, SlopeUnits, read_geotiff_landscape, read_lcp
+from firedevs.gis import read_landscape, write_raster
+
+from .rasters import CELL_M, CRS_UTM13, ORIGIN_X, ORIGIN_Y, TRANSFORM, flatland_lcp, landfire, write_layers, write_tif
+
+FUEL = np.array([[1, 2, 91], [101, 102, 165]], dtype=np.int16)
+
+
+def read(layers: dict[str, Path], units: SlopeUnits = SlopeUnits.DEGREES, **extra: Path):
+    return read_geotiff_landscape(layers["fuel"], layers["slope"], layers["aspect"], units, **extra)
+
+
+def test_layers_are_read_in_their_own_dtypes(tmp_path: Path) -> None:
+    slope = np.array([[0, 5, 10], [20, 30, 45]], dtype=np.uint8)
+    aspect = np.array([[0.0, 90.0, 180.0], [270.0, 359.5, 360.0]], dtype=np.float32)
+    elevation = write_tif(tmp_path / "elev.tif", np.full((2, 3), 1500, dtype=np.int16))
+    landscape = read(write_layers(tmp_path, FUEL, slope, aspect), elevation=elevation)
+    np.testing.assert_array_equal(landscape.fuel, FUEL)
+    np.testing.assert_array_equal(landscape.slope, slope)
+    np.testing.assert_array_equal(landscape.aspect_deg, aspect)
+    assert (landscape.fuel.dtype, landscape.slope.dtype, landscape.aspect_deg.dtype) == (np.int16, np.uint8, np.float32)
+    assert landscape.elevation_m.dtype == np.int16
+    assert landscape.cell_size_m == CELL_M and landscape.slope_units is SlopeUnits.DEGREES
+    assert landscape.georef.transform == (CELL_M, 0.0, ORIGIN_X, 0.0, -CELL_M, ORIGIN_Y)
+    assert CRS.from_wkt(landscape.georef.crs_wkt) == CRS_UTM13
+    # Only the code 91 is nonflammable here.
+    np.testing.assert_array_equal(landscape.nonflammable(), FUEL == 91)
+    assert landscape.source == LandscapeSource(fuel=tmp_path / "fuel.tif", slope=tmp_path / "slope.tif",
+                                               aspect=tmp_path / "aspect.tif", slope_units=SlopeUnits.DEGREES,
+                                               elevation=elevation)  # fmt: skip
+
+
+def test_nodata_in_any_layer_makes_the_cell_nonflammable(tmp_path: Path) -> None:
+    fuel = FUEL.copy()
+    fuel[0, 0] = -9999
+    slope = np.full((2, 3), 12.5, dtype=np.float32)
+    slope[1, 2] = np.nan
+    layers = {
+        "fuel": write_tif(tmp_path / "fuel.tif", fuel, nodata=-9999),
+        "slope": write_tif(tmp_path / "slope.tif", slope, nodata=math.nan),
+        "aspect": write_tif(tmp_path / "aspect.tif", np.full((2, 3), 7, dtype=np.int16)),
+    }
+    landscape = read(layers)
+    expected = np.array([[NO_FUEL, 2, 91], [101, 102, NO_FUEL]])
+    np.testing.assert_array_equal(landscape.fuel, expected)
+    np.testing.assert_array_equal(landscape.nonflammable(), [[True, False, True], [False, False, True]])
+    assert np.all(np.isfinite(landscape.slope))  # a nodata slope is never used, but stays a number
+
+
+def test_unsigned_fuel_codes_widen_to_hold_no_fuel(tmp_path: Path) -> None:
+    fuel = np.array([[1, 255], [2, 3]], dtype=np.uint8)
+    layers = {
+        "fuel": write_tif(tmp_path / "fuel.tif", fuel, nodata=255),
+        "slope": write_tif(tmp_path / "slope.tif", np.zeros((2, 2), np.uint8)),
+        "aspect": write_tif(tmp_path / "aspect.tif", np.zeros((2, 2), np.uint8)),
+    }
+    landscape = read(layers)
+    assert landscape.fuel.dtype == np.int16
+    np.testing.assert_array_equal(landscape.fuel, [[1, NO_FUEL], [2, 3]])
+
+
+def test_whole_float_fuel_codes_are_read(tmp_path: Path) -> None:
+    landscape = read(write_layers(tmp_path, FUEL.astype(np.float32)))
+    assert landscape.fuel.dtype.kind == "i"
+    np.testing.assert_array_equal(landscape.fuel, FUEL)
+
+
+def test_percent_slopes_may_exceed_100(tmp_path: Path) -> None:
+    slope = np.array([[0, 50, 100], [150, 200, 7]], dtype=np.int16)
+    landscape = read(write_layers(tmp_path, FUEL, slope), SlopeUnits.PERCENT)
+    # 100 % is 45 degrees; 200 % is atan(2).
+    np.testing.assert_allclose(landscape.slope_deg_at((np.array([0, 1]), np.array([2, 1]))),
+                               [45.0, math.degrees(math.atan(2.0))], rtol=1e-12)  # fmt: skip
+
+
+def test_landfire_flat_aspect_is_accepted(tmp_path: Path) -> None:
+    aspect = np.array([[-1, 0, 10], [20, 30, 40]], dtype=np.int16)
+    assert read(write_layers(tmp_path, FUEL, aspect=aspect)).aspect_deg[0, 0] == -1
+
+
+# --- Errors: each names the file and the layer ------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("layer", "options", "message"),
+    [
+        ("slope", {"transform": Affine(CELL_M, 0.0, ORIGIN_X + 30.0, 0.0, -CELL_M, ORIGIN_Y)}, "transform"),
+        ("aspect", {"crs": CRS.from_epsg(32612)}, "CRS EPSG:32612 differs from the fuel layer's EPSG:32613"),
+        ("aspect", {"crs": None}, "CRS none differs"),
+    ],
+)
+def test_layers_on_other_grids_are_refused(tmp_path: Path, layer: str, options: dict, message: str) -> None:
+    layers = write_layers(tmp_path, FUEL)
+    write_tif(layers[layer], np.zeros((2, 3), np.int16), **options)
+    with pytest.raises(DataFileError, match=f"{layer} layer '{layers[layer]}': .*{message}"):
+        read(layers)
+
+
+def test_layer_of_another_shape_is_refused(tmp_path: Path) -> None:
+    layers = write_layers(tmp_path, FUEL)
+    write_tif(layers["slope"], np.zeros((3, 3), np.int16))
+    with pytest.raises(DataFileError, match=r"slope layer .*shape \(3, 3\) \(rows, cols\) differs from the fuel "
+                                            r"layer's \(2, 3\)"):  # fmt: skip
+        read(layers)
+
+
+def test_elevation_is_checked_too(tmp_path: Path) -> None:
+    elevation = write_tif(tmp_path / "elev.tif", np.zeros((2, 4), np.int16))
+    with pytest.raises(DataFileError, match="elevation layer"):
+        read(write_layers(tmp_path, FUEL), elevation=elevation)
+
+
+@pytest.mark.parametrize(
+    ("transform", "message"),
+    [
+        (Affine(CELL_M, 1.0, ORIGIN_X, 0.0, -CELL_M, ORIGIN_Y), "rotated or sheared transform"),
+        (Affine(CELL_M, 0.0, ORIGIN_X, 0.0, CELL_M, ORIGIN_Y), "is not north-up"),
+        (Affine(CELL_M, 0.0, ORIGIN_X, 0.0, -2 * CELL_M, ORIGIN_Y), "cells of 30 x 60 map units are not square"),
+    ],
+)
+def test_grids_other_than_north_up_square_are_refused(tmp_path: Path, transform: Affine, message: str) -> None:
+    with pytest.raises(DataFileError, match=f"fuel layer .*{message}"):
+        read(write_layers(tmp_path, FUEL, transform=transform))
+
+
+def test_raster_without_georeference_is_refused(tmp_path: Path) -> None:
+    with pytest.raises(DataFileError, match="fuel layer .*no georeference"):
+        read(write_layers(tmp_path, FUEL, transform=Affine.identity(), crs=None))
+
+
+@pytest.mark.parametrize(
+    ("value", "units", "message"),
+    [
+        (90.0, SlopeUnits.DEGREES, r"1 cell is \(first at row 1, col 2, x 651075, y 4.51166e\+06\) outside \[0, 90\)"),
+        (-2.0, SlopeUnits.DEGREES, r"outside \[0, 90\) degrees \(values from -2 to -2\)"),
+        (-2.0, SlopeUnits.PERCENT, r"outside slopes >= 0 percent"),
+    ],
+)
+def test_slopes_out_of_range(tmp_path: Path, value: float, units: SlopeUnits, message: str) -> None:
+    slope = np.full((2, 3), 10.0, dtype=np.float32)
+    slope[1, 2] = value
+    with pytest.raises(DataFileError, match=f"slope layer .*slope.tif.: .*{message}"):
+        read(write_layers(tmp_path, FUEL, slope), units)
+
+
+def test_undeclared_nan_is_refused(tmp_path: Path) -> None:
+    slope = np.full((2, 3), 10.0, dtype=np.float32)
+    slope[0, 1] = slope[1, 1] = np.nan
+    with pytest.raises(DataFileError, match=r"slope layer .*2 cells are \(first at row 0, col 1, .*NaN but NaN is "
+                                            "not the layer's nodata"):  # fmt: skip
+        read(write_layers(tmp_path, FUEL, slope))
+
+
+def test_aspect_out_of_range(tmp_path: Path) -> None:
+    aspect = np.array([[0, 400, 10], [20, -5, 40]], dtype=np.int16)
+    with pytest.raises(DataFileError, match=r"aspect layer .*2 cells are .*outside \[0, 360\] degrees"):
+        read(write_layers(tmp_path, FUEL, aspect=aspect))
+
+
+def test_unknown_fuel_codes_give_count_and_location(tmp_path: Path) -> None:
+    fuel = np.array([[1, 14, 2], [0, 14, 1]], dtype=np.int16)
+    # The first in row-major order is (0, 1), whose centre is at x = 651000 + 1.5 * 30, y = 4511700 - 0.5 * 30.
+    with pytest.raises(DataFileError, match=r"fuel layer '.*fuel.tif': 3 cells are \(first at row 0, col 1, "
+                                            r"x 651045, y 4.51168e\+06\) not a fuel model \(codes 0, 14;"):  # fmt: skip
+        read(write_layers(tmp_path, fuel))
+
+
+def test_fractional_fuel_codes_are_refused(tmp_path: Path) -> None:
+    with pytest.raises(DataFileError, match="fuel layer .*whole numbers"):
+        read(write_layers(tmp_path, FUEL + np.float32(0.5)))
+
+
+def test_several_bands_are_refused(tmp_path: Path) -> None:
+    layers = write_layers(tmp_path, FUEL)
+    write_tif(layers["aspect"], np.zeros((2, 2, 3), np.int16))
+    with pytest.raises(DataFileError, match="aspect layer .*expected one band, found 2"):
+        read(layers)
+
+
+def test_missing_file(tmp_path: Path) -> None:
+    layers = write_layers(tmp_path, FUEL)
+    layers["slope"].unlink()
+    with pytest.raises(DataFileError, match=f"slope layer '{layers['slope']}': no such file"):
+        read(layers)
+
+
+def test_garbage_file(tmp_path: Path) -> None:
+    layers = write_layers(tmp_path, FUEL)
+    layers["fuel"].write_bytes(b"not a raster at all\n" * 10)
+    with pytest.raises(DataFileError, match="fuel layer .*cannot read it as a raster"):
+        read(layers)
+
+
+def test_truncated_file(tmp_path: Path) -> None:
+    # Big enough that the pixels lie well past the header: cutting the file in half loses pixel data.
+    rng = np.random.default_rng(7)
+    fuel = rng.choice(np.array([1, 2, 3], np.int16), size=(200, 200))
+    layers = write_layers(tmp_path, fuel, np.zeros((200, 200), np.int16), np.zeros((200, 200), np.int16))
+    data = layers["fuel"].read_bytes()
+    layers["fuel"].write_bytes(data[: len(data) // 2])
+    with pytest.raises(DataFileError, match=f"fuel layer '{layers['fuel']}': cannot read it as a raster"):
+        read(layers)
+
+
+# --- LCP ----------------------------------------------------------------------------------------------------
+
+
+def test_flatland_lcp() -> None:
+    path = flatland_lcp()
+    landscape = read_lcp(path)
+    # The shared data's README: 100 x 100 cells of 30 m, all fuel model 1, flat; the header says percent.
+    assert (landscape.rows, landscape.cols, landscape.cell_size_m) == (100, 100, 30.0)
+    assert landscape.slope_units is SlopeUnits.PERCENT
+    assert landscape.fuel.dtype == np.int16 and np.all(landscape.fuel == 1) and np.all(landscape.slope == 0)
+    assert np.all(landscape.elevation_m == 100)
+    assert landscape.georef.crs_wkt is not None and "Albers" in landscape.georef.crs_wkt
+    assert landscape.source == LandscapeSource(lcp=path)
+    assert read_landscape(landscape.source).rows == 100
+
+
+def test_truncated_lcp(tmp_path: Path) -> None:
+    data = flatland_lcp().read_bytes()
+    cut = tmp_path / "cut.lcp"
+    cut.write_bytes(data[: len(data) // 2])
+    with pytest.raises(DataFileError, match=f"'{cut}'.*cannot read"):
+        read_lcp(cut)
+
+
+def test_geotiff_is_not_an_lcp(tmp_path: Path) -> None:
+    tif = write_tif(tmp_path / "fuel.tif", FUEL)
+    with pytest.raises(DataFileError, match="GDAL reads it as GTiff, not as an LCP"):
+        read_lcp(tif)
+
+
+# --- LANDFIRE ----------------------------------------------------------------------------------------------
+
+
+def test_landfire_worcester() -> None:
+    paths = {name: landfire(name) for name in ("LC22_F40_230", "LC20_SlpP_220", "LC20_Asp_220", "LC20_Elev_220")}
+    landscape = read_geotiff_landscape(paths["LC22_F40_230"], paths["LC20_SlpP_220"], paths["LC20_Asp_220"],
+                                       SlopeUnits.PERCENT, paths["LC20_Elev_220"])  # fmt: skip
+    # The oracle: the nonflammable cells counted straight from the files, nodata (32767) in any layer or 91-99.
+    arrays = {name: rasterio.open(path).read(1) for name, path in paths.items()}
+    nodata = np.zeros((613, 549), bool)
+    for array in arrays.values():
+        nodata |= array == 32767
+    fuel = arrays["LC22_F40_230"]
+    expected = nodata | ((fuel >= 91) & (fuel <= 99))
+    assert (landscape.rows, landscape.cols) == (613, 549) and landscape.fuel.dtype == np.int16
+    np.testing.assert_array_equal(landscape.nonflammable(), expected)
+    np.testing.assert_array_equal(landscape.fuel[~nodata], fuel[~nodata])
+    assert CRS.from_wkt(landscape.georef.crs_wkt).to_epsg() == 5070
+
+
+# --- Writing ------------------------------------------------------------------------------------------------
+
+
+def test_write_raster_round_trips(tmp_path: Path) -> None:
+    georef = GeoReference(tuple(TRANSFORM)[:6], CRS_UTM13.to_wkt())
+    array = np.array([[1.5, np.nan], [3.0, 4.0]], dtype=np.float32)
+    path = tmp_path / "out.tif"
+    write_raster(path, array, georef, description="spread rate", units_name="m/s", nodata=math.nan,
+                 tags={"scenario": "x"})  # fmt: skip
+    with rasterio.open(path) as raster:
+        np.testing.assert_array_equal(raster.read(1), array)
+        assert raster.transform == TRANSFORM and raster.crs == CRS_UTM13
+        assert raster.descriptions == ("spread rate (m/s)",) and raster.tags(1)["units"] == "m/s"
+        assert raster.tags()["scenario"] == "x" and math.isnan(raster.nodata)
+
+
+def test_write_raster_failure_names_the_file(tmp_path: Path) -> None:
+    path = tmp_path / "missing-dir" / "out.tif"
+    with pytest.raises(DataFileError, match=f"cannot write raster '{path}'"):
+        write_raster(path, np.zeros((2, 2)), GeoReference.local(2, 1.0), description="d", units_name="s", nodata=None)
