@@ -66,3 +66,14 @@ def slope_degrees_to_percent(degrees: ArrayLike) -> NDArray[np.float64]:
 def slope_percent_to_degrees(percent: ArrayLike) -> NDArray[np.float64]:
     """A slope in percent (rise over run times 100) to an angle in degrees."""
     return rad_to_deg(np.arctan(np.asarray(percent, dtype=float) / 100.0))
+
+
+# Wind measured 10 m above open ground is 1.15 times the wind at 20 ft above the vegetation (Lawson and
+# Armitage 2008, "Weather guide for the Canadian Forest Fire Danger Rating System", after Turner and
+# Lawson 1978); FARSITE and FlamMap convert 10-m winds to 20-ft winds with the same factor.
+TEN_METRE_PER_TWENTY_FOOT_WIND = 1.15
+
+
+def wind_10m_to_20ft(speed_10m: ArrayLike) -> NDArray[np.float64]:
+    """A 10-m wind speed to the 20-ft wind speed of fire behaviour models (same unit)."""
+    return np.asarray(speed_10m, dtype=float) / TEN_METRE_PER_TWENTY_FOOT_WIND

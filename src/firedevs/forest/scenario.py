@@ -9,22 +9,32 @@ See docs/scenarios.md for the file format.
 from __future__ import annotations
 
 import enum
+import json
 import math
 import numbers
 import os
 import re
 import tomllib
 from collections.abc import Mapping
-from dataclasses import dataclass, fields, replace
+from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
 from types import MappingProxyType
 from typing import Any, NoReturn
 
 import numpy as np
 
-from firedevs.errors import ScenarioError
-from firedevs.fire import FireInputError, FuelMoisture, SpreadOptions, get_fuel_model
-from firedevs.gis import NO_FUEL, Landscape
+from firedevs import units
+from firedevs.errors import DataFileError, ScenarioError
+from firedevs.fire import (
+    FireInputError,
+    FuelMoisture,
+    HerbaceousTransfer,
+    SpreadOptions,
+    WindHeight,
+    WindLimit,
+    get_fuel_model,
+)
+from firedevs.gis import NO_FUEL, Landscape, LandscapeSource, SlopeUnits, read_landscape
 
 
 class Form(enum.Enum):
@@ -53,7 +63,8 @@ class Terrain:
 
 @dataclass(frozen=True)
 class WeatherEntry:
-    """Midflame wind from `time_s` on: speed in m/s, the direction it blows FROM in degrees from north."""
+    """Wind from `time_s` on, at the scenario's `wind_height`: speed in m/s, the direction it blows FROM
+    in degrees from north."""
 
     time_s: float
     wind_speed_mps: float
@@ -88,6 +99,12 @@ class Scenario:
 
     The landscape is either uniform (`grid`, `fuel_model` and `terrain`) or per cell (`landscape`, whose
     layers give the grid; then `fuel_model` and `terrain` stay None and `grid`, if given, must match it).
+    Two scenarios whose landscapes were read from the same files compare equal; a landscape built in
+    memory is equal only to itself.
+
+    The weather's wind speeds are midflame winds, or 20-ft winds when `wind_height` says so, turned into
+    midflame winds by `wind_adjustment_factor` (None: Albini and Baughman's factor for unsheltered fuel
+    of the fuel bed's depth).  A scenario file may give 10-m winds; they are converted to 20-ft winds on load.
     """
 
     name: str
@@ -102,7 +119,13 @@ class Scenario:
     report_times_s: tuple[float, ...] = ()
     length_to_breadth: float | None = None
     #: Per-cell layers; None means the uniform fuel and terrain above on `grid`.
-    landscape: Landscape | None = None
+    landscape: Landscape | None = field(default=None, compare=False)
+    wind_height: WindHeight = WindHeight.MIDFLAME
+    wind_adjustment_factor: float | None = None
+    wind_limit: WindLimit = WindLimit.ROTHERMEL_1972
+    herbaceous_transfer: HerbaceousTransfer = HerbaceousTransfer.SCOTT_BURGAN_2005
+    # What equality compares of the landscape: the files it was read from, else the value itself (identity).
+    _landscape_key: object = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         # Normalise as well as check: ints and floats of the right Python type, tuples, angles in [0, 360),
@@ -116,21 +139,31 @@ class Scenario:
             _set(self, "terrain", _terrain(self.terrain))
         else:
             grid = _landscape_grid(self.landscape, self.grid, self.fuel_model, self.terrain)
+        landscape = self.landscape
+        _set(self, "_landscape_key", landscape.source if landscape is not None and landscape.source else landscape)
         _set(self, "grid", grid)
         _set(self, "moisture", _moisture(self.moisture))
         _set(self, "weather", _weather(self.weather))
         nonflammable = _cells(self.nonflammable, grid)
         _set(self, "nonflammable", nonflammable)
-        _set(self, "ignitions", _ignitions(self.ignitions, grid, frozenset(nonflammable)))
+        _set(self, "ignitions", _ignitions(self.ignitions, grid, frozenset(nonflammable), self.landscape))
         until = None if self.until_s is None else _real("[run] until_s", self.until_s, above=0.0)
         _set(self, "until_s", until)
         _set(self, "report_times_s", _report_times(self.report_times_s, until))
         if self.length_to_breadth is not None:
             _set(self, "length_to_breadth", _real("[run] length_to_breadth", self.length_to_breadth, low=1.0))
+        _check_spread_options(self)
 
     def spread_options(self) -> SpreadOptions:
-        """The fire package's options for this scenario: its length-to-breadth override, else the defaults."""
-        return SpreadOptions(length_to_breadth=self.length_to_breadth)
+        """The fire package's options for this scenario: wind height and adjustment, wind limit, herbaceous
+        transfer and length-to-breadth override."""
+        return SpreadOptions(
+            wind_height=self.wind_height,
+            wind_adjustment_factor=self.wind_adjustment_factor,
+            wind_limit=self.wind_limit,
+            length_to_breadth=self.length_to_breadth,
+            herbaceous_transfer=self.herbaceous_transfer,
+        )
 
     def cell_landscape(self) -> Landscape:
         """The per-cell layers the models run on: the scenario's landscape, or its uniform fuel and
@@ -234,6 +267,22 @@ def _landscape_grid(landscape: object, grid: object, fuel_model: object, terrain
     return derived
 
 
+def _check_spread_options(scenario: Scenario) -> None:
+    for key, kind in (("wind_height", WindHeight), ("wind_limit", WindLimit),
+                      ("herbaceous_transfer", HerbaceousTransfer)):  # fmt: skip
+        if not isinstance(getattr(scenario, key), kind):
+            _fail(f"[spread] {key}", f"must be a {kind.__name__}, got {_describe(getattr(scenario, key))}")
+    factor = scenario.wind_adjustment_factor
+    if factor is not None:
+        if scenario.wind_height is WindHeight.MIDFLAME:
+            _fail("[spread] wind_adjustment_factor", "applies to 20-ft or 10-m winds only; the winds are midflame "
+                                                     "winds (set [spread] wind_height)")  # fmt: skip
+        factor = _real("[spread] wind_adjustment_factor", factor, above=0.0)
+        if factor > 1.0:
+            _fail("[spread] wind_adjustment_factor", f"must be in (0, 1] (midflame over 20-ft wind), got {factor:g}")
+        _set(scenario, "wind_adjustment_factor", factor)
+
+
 def _fuel(code: object) -> int:
     number = _integer("[fuel] model", code)
     try:
@@ -320,7 +369,9 @@ def _cells(cells: object, grid: Grid) -> tuple[tuple[int, int], ...]:
     return tuple(sorted(checked))
 
 
-def _ignitions(entries: object, grid: Grid, nonflammable: frozenset[tuple[int, int]]) -> tuple[Ignition, ...]:
+def _ignitions(
+    entries: object, grid: Grid, nonflammable: frozenset[tuple[int, int]], landscape: Landscape | None
+) -> tuple[Ignition, ...]:
     ignitions = []
     for number, entry in enumerate(_entries("[[ignition]]", entries, Ignition), start=1):
         where = f"[[ignition]] {number}"
@@ -329,6 +380,9 @@ def _ignitions(entries: object, grid: Grid, nonflammable: frozenset[tuple[int, i
         _inside(where, row, col, grid)
         if (row, col) in nonflammable:
             _fail(where, f"cell (row {row}, col {col}) is nonflammable and cannot be ignited")
+        if landscape is not None and landscape.nonflammable_at(row, col):
+            _fail(where, f"cell (row {row}, col {col}) is nonflammable in the landscape's fuel layer (code "
+                         f"{int(landscape.fuel[row, col])}: no data or nonburnable) and cannot be ignited")  # fmt: skip
         ignitions.append(Ignition(row=row, col=col, time_s=_real(f"{where}: time_s", entry.time_s, low=0.0)))
     if not ignitions:
         _fail("[[ignition]]", "at least one ignition is required")
@@ -362,13 +416,23 @@ _TABLE_KEYS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
     "terrain": (("slope_deg", "aspect_deg"), ()),
     "nonflammable": (("cells",), ()),
     "run": ((), ("until_s", "report_times_s", "length_to_breadth")),
+    "spread": ((), ("wind_height", "wind_adjustment_factor", "wind_limit", "herbaceous_transfer")),
 }
-_ARRAY_KEYS: dict[str, tuple[str, ...]] = {
-    "weather": tuple(f.name for f in fields(WeatherEntry)),
-    "ignition": tuple(f.name for f in fields(Ignition)),
+_LANDSCAPE_KEYS = {
+    "lcp": (("lcp",), ()),
+    "geotiff": (("fuel", "slope", "slope_units", "aspect"), ("elevation",)),
 }
-_REQUIRED_TOP = ("name", "grid", "fuel", "moisture", "terrain", "weather", "ignition")
-_OPTIONAL_TOP = ("nonflammable", "run")
+_ARRAY_KEYS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
+    "weather": (tuple(f.name for f in fields(WeatherEntry)), ()),
+    "ignition": (("time_s",), ("row", "col", "x", "y")),
+}
+# Tables that a [landscape] replaces.
+_UNIFORM_LANDSCAPE = ("grid", "fuel", "terrain")
+_REQUIRED_TOP = ("name", "moisture", "weather", "ignition")
+_OPTIONAL_TOP = ("nonflammable", "run", "spread", "landscape", *_UNIFORM_LANDSCAPE)
+# A scenario file's wind heights: the fire package's, and 10-m winds converted to 20-ft on load.
+_TEN_METRE = "10m"
+_WIND_HEIGHTS = (*(height.value for height in WindHeight), _TEN_METRE)
 
 
 def _check_keys(where: str, table: Mapping[str, Any], required: tuple[str, ...], optional: tuple[str, ...]) -> None:
@@ -381,14 +445,14 @@ def _check_keys(where: str, table: Mapping[str, Any], required: tuple[str, ...],
         _fail(where, f"missing key{'s' * (len(missing) > 1)} {', '.join(map(repr, missing))}")
 
 
-def _table(document: Mapping[str, Any], key: str) -> Mapping[str, Any]:
+def _table(document: Mapping[str, Any], key: str, keys: tuple[tuple[str, ...], tuple[str, ...]] | None = None) -> Mapping[str, Any]:
     """The table `key` after checking its keys; an empty one if it is an optional table left out."""
     if key not in document:
         return {}
     table = document[key]
     if not isinstance(table, dict):
         _fail(key, f"must be a table [{key}], got {_describe(table)}")
-    _check_keys(f"[{key}]", table, *_TABLE_KEYS[key])
+    _check_keys(f"[{key}]", table, *(keys or _TABLE_KEYS[key]))
     return table
 
 
@@ -397,7 +461,7 @@ def _array_of_tables(document: Mapping[str, Any], key: str) -> list[Mapping[str,
     if not isinstance(entries, list) or not all(isinstance(entry, dict) for entry in entries):
         _fail(key, f"must be an array of tables [[{key}]], got {_describe(entries)}")
     for number, entry in enumerate(entries, start=1):
-        _check_keys(f"[[{key}]] {number}", entry, _ARRAY_KEYS[key], ())
+        _check_keys(f"[[{key}]] {number}", entry, *_ARRAY_KEYS[key])
     return entries
 
 
@@ -410,30 +474,111 @@ def _moisture_from(table: Mapping[str, Any]) -> FuelMoisture:
         _fail(f"[moisture] {error.argument}", _reason(error))
 
 
-def scenario_from_dict(document: Mapping[str, Any]) -> Scenario:
-    """A scenario from a parsed TOML document (a dict as tomllib returns it)."""
+def _choice(where: str, value: object, choices: tuple[str, ...]) -> str:
+    if not isinstance(value, str) or value not in choices:
+        _fail(where, f"must be one of {', '.join(map(repr, choices))}, got {_describe(value)}")
+    return value
+
+
+def _path(where: str, value: object, base_dir: Path) -> Path:
+    if not isinstance(value, str) or not value:
+        _fail(where, f"must be a file path (a string), got {_describe(value)}")
+    return base_dir / Path(value).expanduser()
+
+
+def _landscape_from(document: Mapping[str, Any], base_dir: Path) -> Landscape:
+    """The landscape of a [landscape] table: its files read, relative paths from `base_dir`."""
+    table = document["landscape"]
+    if not isinstance(table, dict):
+        _fail("landscape", f"must be a table [landscape], got {_describe(table)}")
+    given = [key for key in _UNIFORM_LANDSCAPE if key in document]
+    if given:
+        _fail(f"[{given[0]}]", "a scenario with a [landscape] takes its grid, fuel, slope and aspect from the "
+                               f"landscape's rasters; remove [{'], ['.join(given)}]")  # fmt: skip
+    kind = "lcp" if "lcp" in table else "geotiff"
+    _check_keys("[landscape]", table, *_LANDSCAPE_KEYS[kind])
+    if kind == "lcp":
+        source = LandscapeSource(lcp=_path("[landscape] lcp", table["lcp"], base_dir))
+    else:
+        paths = {key: _path(f"[landscape] {key}", table[key], base_dir)
+                 for key in ("fuel", "slope", "aspect", "elevation") if key in table}  # fmt: skip
+        units_name = _choice("[landscape] slope_units", table["slope_units"], tuple(u.value for u in SlopeUnits))
+        source = LandscapeSource(slope_units=SlopeUnits(units_name), **paths)
+    try:
+        return read_landscape(source)
+    except DataFileError as error:
+        raise DataFileError(f"[landscape]: {error}") from None
+
+
+def _ignition_from(number: int, entry: Mapping[str, Any], landscape: Landscape | None) -> Ignition:
+    """An [[ignition]] by row and col, or by map x and y in the landscape's CRS."""
+    where = f"[[ignition]] {number}"
+    by_cell, by_map = {"row", "col"} & entry.keys(), {"x", "y"} & entry.keys()
+    if by_cell and by_map or not (by_cell or by_map) or len(by_cell | by_map) != 2:
+        _fail(where, "give either row and col, or x and y (map coordinates in the landscape's CRS)")
+    if by_cell:
+        return Ignition(row=entry["row"], col=entry["col"], time_s=entry["time_s"])
+    if landscape is None or landscape.georef is None:
+        _fail(where, "x and y are map coordinates and need a [landscape] on the map; give row and col instead")
+    x, y = _real(f"{where}: x", entry["x"]), _real(f"{where}: y", entry["y"])
+    row, col = landscape.georef.cell_of(x, y)
+    if not (0 <= row < landscape.rows and 0 <= col < landscape.cols):
+        a, _, c, _, e, f = landscape.georef.transform
+        _fail(where, f"x {x:g}, y {y:g} is outside the landscape (x from {c:g} to {c + a * landscape.cols:g}, "
+                     f"y from {f + e * landscape.rows:g} to {f:g}, in its CRS)")  # fmt: skip
+    return Ignition(row=row, col=col, time_s=entry["time_s"])
+
+
+def scenario_from_dict(document: Mapping[str, Any], base_dir: str | os.PathLike[str] | None = None) -> Scenario:
+    """A scenario from a parsed TOML document (a dict as tomllib returns it); a [landscape]'s relative
+    paths are taken from `base_dir` (default: the working directory)."""
     _check_keys("scenario", document, _REQUIRED_TOP, _OPTIONAL_TOP)
-    grid = _table(document, "grid")
-    terrain = _table(document, "terrain")
+    landscape = None
+    if "landscape" in document:
+        landscape = _landscape_from(document, Path.cwd() if base_dir is None else Path(base_dir))
+    else:
+        missing = [key for key in _UNIFORM_LANDSCAPE if key not in document]
+        if missing:
+            _fail("scenario", f"missing key{'s' * (len(missing) > 1)} {', '.join(map(repr, missing))} (or a "
+                              "[landscape] instead of [grid], [fuel] and [terrain])")  # fmt: skip
     run = _table(document, "run")
+    spread = _table(document, "spread")
     cells = _table(document, "nonflammable").get("cells", [])
     if not isinstance(cells, list):
         _fail("[nonflammable] cells", f"must be an array of [row, col] pairs, got {_describe(cells)}")
     report_times = run.get("report_times_s", [])
     if not isinstance(report_times, list):
         _fail("[run] report_times_s", f"must be an array of times in seconds, got {_describe(report_times)}")
+    height = _choice("[spread] wind_height", spread.get("wind_height", WindHeight.MIDFLAME.value), _WIND_HEIGHTS)
+    weather = [WeatherEntry(**entry) for entry in _array_of_tables(document, "weather")]
+    if height == _TEN_METRE:
+        for number, entry in enumerate(weather, start=1):
+            speed = _real(f"[[weather]] {number}: wind_speed_mps", entry.wind_speed_mps, low=0.0)
+            weather[number - 1] = replace(entry, wind_speed_mps=float(units.wind_10m_to_20ft(speed)))
+        height = WindHeight.TWENTY_FOOT.value
+    uniform = {}
+    if landscape is None:
+        uniform = {"grid": Grid(**_table(document, "grid")), "fuel_model": _table(document, "fuel")["model"],
+                   "terrain": Terrain(**_table(document, "terrain"))}  # fmt: skip
     return Scenario(
         name=document["name"],
-        grid=Grid(**grid),
-        fuel_model=_table(document, "fuel")["model"],
+        **uniform,
         moisture=_moisture_from(_table(document, "moisture")),
-        terrain=Terrain(**terrain),
-        weather=tuple(WeatherEntry(**entry) for entry in _array_of_tables(document, "weather")),
-        ignitions=tuple(Ignition(**entry) for entry in _array_of_tables(document, "ignition")),
+        weather=tuple(weather),
+        ignitions=tuple(_ignition_from(number, entry, landscape)
+                        for number, entry in enumerate(_array_of_tables(document, "ignition"), start=1)),  # fmt: skip
         nonflammable=tuple(cells),
         until_s=run.get("until_s"),
         report_times_s=tuple(report_times),
         length_to_breadth=run.get("length_to_breadth"),
+        landscape=landscape,
+        wind_height=WindHeight(height),
+        wind_adjustment_factor=spread.get("wind_adjustment_factor"),
+        wind_limit=WindLimit(_choice("[spread] wind_limit", spread.get("wind_limit", WindLimit.ROTHERMEL_1972.value),
+                                     tuple(limit.value for limit in WindLimit))),  # fmt: skip
+        herbaceous_transfer=HerbaceousTransfer(_choice(
+            "[spread] herbaceous_transfer", spread.get("herbaceous_transfer", HerbaceousTransfer.SCOTT_BURGAN_2005.value),
+            tuple(transfer.value for transfer in HerbaceousTransfer))),  # fmt: skip
     )
 
 
@@ -441,7 +586,7 @@ def load_scenario(source: str | os.PathLike[str]) -> Scenario:
     """The built-in scenario of this name, else the scenario in this TOML file.
 
     A string naming a built-in wins over a file of that name in the working directory; pass a path object
-    (or "./paper-260") to mean the file.
+    (or "./paper-260") to mean the file.  A [landscape]'s paths are relative to the file's directory.
     """
     if isinstance(source, str) and source in BUILTIN_SCENARIOS:
         return BUILTIN_SCENARIOS[source]
@@ -462,9 +607,9 @@ def load_scenario(source: str | os.PathLike[str]) -> Scenario:
     except tomllib.TOMLDecodeError as error:
         raise ScenarioError(f"scenario file {str(path)!r} is not valid TOML: {error}") from None
     try:
-        return scenario_from_dict(document)
-    except ScenarioError as error:
-        raise ScenarioError(f"{path}: {error}") from None
+        return scenario_from_dict(document, path.parent)
+    except (ScenarioError, DataFileError) as error:
+        raise type(error)(f"{path}: {error}") from None
 
 
 def _toml_float(value: float) -> str:
@@ -472,27 +617,53 @@ def _toml_float(value: float) -> str:
     return repr(float(value))
 
 
+def _toml_string(value: str) -> str:
+    # A JSON string is a TOML basic string: the same quotes and escapes (\\, \", \n, \uXXXX).
+    return json.dumps(value, ensure_ascii=False)
+
+
+def _landscape_lines(landscape: Landscape) -> list[str]:
+    source = landscape.source
+    if source is None:
+        _fail("[landscape]", "this landscape was built in memory, not read from files, so a scenario file cannot "
+                             "name it; write its layers as GeoTIFFs and read them with firedevs.gis")  # fmt: skip
+    if source.lcp is not None:
+        return ["[landscape]", f"lcp = {_toml_string(str(source.lcp))}"]
+    lines = ["[landscape]"]
+    for key in ("fuel", "slope", "aspect", "elevation"):
+        if getattr(source, key) is not None:
+            lines.append(f"{key} = {_toml_string(str(getattr(source, key)))}")
+    lines.append(f'slope_units = "{source.slope_units.value}"')
+    return lines
+
+
 def scenario_to_toml(scenario: Scenario) -> str:
-    """The scenario as a TOML document that `load_scenario` reads back to an equal scenario."""
+    """The scenario as a TOML document that `load_scenario` reads back to an equal scenario; a landscape is
+    named by the absolute paths of the files it was read from."""
     grid, moisture, terrain = scenario.grid, scenario.moisture, scenario.terrain
-    lines = [
-        f'name = "{scenario.name}"',  # the name's characters need no escaping (see _NAME)
-        "",
-        "[grid]",
-        f"rows = {grid.rows}",
-        f"cols = {grid.cols}",
-        f"cell_size_m = {_toml_float(grid.cell_size_m)}",
-        "",
-        "[fuel]",
-        f"model = {scenario.fuel_model}",
-        "",
-        "[moisture]",
-        *(f"{key} = {_toml_float(getattr(moisture, key))}" for key in _MOISTURE_KEYS),
-        "",
-        "[terrain]",
-        f"slope_deg = {_toml_float(terrain.slope_deg)}",
-        f"aspect_deg = {_toml_float(terrain.aspect_deg)}",
-    ]
+    lines = [f'name = "{scenario.name}"', ""]  # the name's characters need no escaping (see _NAME)
+    if scenario.landscape is not None:
+        lines += _landscape_lines(scenario.landscape)
+    else:
+        lines += [
+            "[grid]",
+            f"rows = {grid.rows}",
+            f"cols = {grid.cols}",
+            f"cell_size_m = {_toml_float(grid.cell_size_m)}",
+            "",
+            "[fuel]",
+            f"model = {scenario.fuel_model}",
+            "",
+            "[terrain]",
+            f"slope_deg = {_toml_float(terrain.slope_deg)}",
+            f"aspect_deg = {_toml_float(terrain.aspect_deg)}",
+        ]
+    lines += ["", "[moisture]", *(f"{key} = {_toml_float(getattr(moisture, key))}" for key in _MOISTURE_KEYS)]
+    lines += ["", "[spread]", f'wind_height = "{scenario.wind_height.value}"',
+              f'wind_limit = "{scenario.wind_limit.value}"',
+              f'herbaceous_transfer = "{scenario.herbaceous_transfer.value}"']  # fmt: skip
+    if scenario.wind_adjustment_factor is not None:
+        lines.append(f"wind_adjustment_factor = {_toml_float(scenario.wind_adjustment_factor)}")
     for entry in scenario.weather:
         lines += ["", "[[weather]]", f"time_s = {_toml_float(entry.time_s)}",
                   f"wind_speed_mps = {_toml_float(entry.wind_speed_mps)}",

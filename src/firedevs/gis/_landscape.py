@@ -136,6 +136,11 @@ class Landscape:
         fuel = np.asarray(self.fuel)
         return (fuel == NO_FUEL) | ((fuel >= NONBURNABLE_CODES.start) & (fuel < NONBURNABLE_CODES.stop))
 
+    def nonflammable_at(self, row: int, col: int) -> bool:
+        """Whether the cell (row, col) has no fuel or a nonburnable code (one cell of `nonflammable()`)."""
+        code = int(self.fuel[row, col])
+        return code == NO_FUEL or code in NONBURNABLE_CODES
+
     def slope_deg_at(self, index: tuple[np.ndarray, np.ndarray]) -> np.ndarray:
         """Slope in degrees (float64) of the cells (rows, cols) in `index` only."""
         slope = np.asarray(self.slope[index], dtype=np.float64)
