@@ -14,8 +14,8 @@ import pytest
 import rasterio
 from PIL import Image
 
-from firedevs.errors import FiredevsError, InvalidInputError
-from firedevs.fire import FuelMoisture
+from firedevs.errors import FiredevsError, InvalidInputError, ScenarioError
+from firedevs.fire import FuelMoisture, surface_fire
 from firedevs.forest import outputs
 from firedevs.forest.outputs import (
     PHASE_COLOURS,
@@ -27,7 +27,19 @@ from firedevs.forest.outputs import (
     write_outputs,
 )
 from firedevs.forest.result import CellPhase, FireResult, burning_phase
-from firedevs.forest.scenario import Form, Grid, Ignition, Scenario, Terrain, WeatherEntry, scenario_to_toml
+from firedevs.forest.scenario import (
+    Form,
+    Grid,
+    Ignition,
+    Scenario,
+    Terrain,
+    WeatherEntry,
+    load_scenario,
+    scenario_to_toml,
+)
+from firedevs.gis import SlopeUnits, read_geotiff_landscape
+
+from ..gis.rasters import CRS_UTM13, TRANSFORM, write_layers
 
 NAN = math.nan
 ROWS, COLS, CELL_M = 3, 4, 2.0  # not square, and cells of 2 m, so that rows/cols or sizes cannot be swapped
@@ -149,7 +161,8 @@ def test_shapes_are_checked() -> None:
 def test_files_written(tmp_path: Path) -> None:
     out = tmp_path / "out"
     paths = write_outputs(result(), out)
-    names = {"arrival_time.tif", "burned_area.csv", "summary.json", "scenario.toml", "map_t12.5.png", "map_t30.png"}
+    names = {"arrival_time.tif", "spread_rate.tif", "fireline_intensity.tif", "burned_area.csv", "summary.json",
+             "scenario.toml", "map_t12.5.png", "map_t30.png"}
     assert {path.name for path in paths} == names
     assert all(path.parent == out and path.is_file() for path in paths)
     assert {path.name for path in out.iterdir()} == names
@@ -192,6 +205,8 @@ def test_summary(tmp_path: Path) -> None:
     assert summary["ignited_cells"] == 10 and summary["end_time_s"] == 75.0
     assert summary["burned_ha_at"] == {"12.5": 5 * CELL_HA, "30": 7 * CELL_HA}
     assert summary["maps"] == {"12.5": "map_t12.5.png", "30": "map_t30.png"}
+    assert summary["rasters"] == {"arrival_time_s": "arrival_time.tif", "spread_rate_mps": "spread_rate.tif",
+                                  "fireline_intensity_kw_m": "fireline_intensity.tif"}
     assert (summary["wall_s"], summary["simulate_s"], summary["build_s"]) == (1.5, 1.0, 0.25)
     assert summary["peak_rss_mib"] == 123.4 and summary["bytes_per_cell"] == 10.0 and summary["model_bytes"] == 120
 
@@ -342,3 +357,103 @@ def test_output_permissions_follow_the_umask(tmp_path: Path) -> None:
     finally:
         os.umask(previous)
     assert (tmp_path / "out").stat().st_mode & 0o777 == 0o755  # not mkdtemp's private 0700
+
+
+# --- Head fire rasters and the landscape's georeference ------------------------------------------------------
+# These share surface_fire's arithmetic (checked against behave in tests/fire); what they check is which
+# inputs each cell gets: its own fuel, slope (converted from percent) and aspect, the weather in force at
+# its arrival.  They catch the weather at time 0 used throughout, the entry before a change used at the
+# very time of the change (searchsorted side="left"), rows and cols swapped, and percent read as degrees.
+
+TWO_WINDS = (WeatherEntry(0.0, 1.0, 0.0), WeatherEntry(30.0, 3.0, 90.0))
+
+
+def test_head_fire_follows_the_weather_at_arrival(tmp_path: Path) -> None:
+    made = dataclasses.replace(result(), scenario=dataclasses.replace(scenario(), weather=TWO_WINDS))
+    rate, intensity = outputs.head_fire_at_ignition(made)
+    assert rate.dtype == np.float32 and intensity.dtype == np.float32
+    np.testing.assert_array_equal(np.isnan(rate), np.isnan(ARRIVAL))
+    moisture = made.scenario.moisture
+    before, after = (surface_fire(1, moisture, w.wind_speed_mps, w.wind_from_deg, 0.0, 0.0) for w in TWO_WINDS)
+    assert before.ros_max_mps != pytest.approx(after.ros_max_mps, rel=0.1)  # the change is visible
+    for (row, col), arrival in np.ndenumerate(ARRIVAL):
+        if np.isnan(arrival):
+            continue
+        fire = before if arrival < 30.0 else after  # 30.0 itself is under the new weather
+        # float32 keeps 7 digits: 1e-6 relative.
+        assert rate[row, col] == pytest.approx(fire.ros_max_mps, rel=1e-6), (row, col)
+        assert intensity[row, col] == pytest.approx(fire.fireline_intensity_kw_m, rel=1e-6), (row, col)
+
+
+def test_head_fire_rasters_are_written(tmp_path: Path) -> None:
+    write_outputs(result(), tmp_path / "out")
+    rate, intensity = outputs.head_fire_at_ignition(result())
+    for name, expected, unit in (("spread_rate.tif", rate, "m/s"), ("fireline_intensity.tif", intensity, "kW/m")):
+        with rasterio.open(tmp_path / "out" / name) as raster:
+            np.testing.assert_array_equal(raster.read(1), expected)
+            assert raster.descriptions[0].endswith(f"({unit})") and raster.tags(1)["units"] == unit
+            assert raster.bounds == (0.0, 0.0, COLS * CELL_M, ROWS * CELL_M) and raster.crs is None
+
+
+def _landscape_result(tmp_path: Path) -> FireResult:
+    fuel = np.array([[1, 2, 102, 165], [1, 98, 122, 1], [101, 101, 1, 1]], dtype=np.int16)
+    slope = np.array([[0, 10, 50, 100], [20, 0, 30, 5], [0, 1, 2, 3]], dtype=np.int16)  # percent
+    aspect = np.array([[0, 45, 90, 135], [180, 225, 270, 315], [-1, 10, 20, 30]], dtype=np.int16)
+    layers = write_layers(tmp_path, fuel, slope, aspect)
+    landscape = read_geotiff_landscape(layers["fuel"], layers["slope"], layers["aspect"], SlopeUnits.PERCENT)
+    on_map = Scenario(name="on-map", landscape=landscape, moisture=FuelMoisture(0.06, 0.07, 0.08, 0.6, 0.9),
+                      weather=TWO_WINDS, ignitions=(Ignition(0, 0, 0.0),), report_times_s=(30.0,))  # fmt: skip
+    arrival = ARRIVAL.copy()
+    arrival[1, 1] = NAN  # water never burns
+    return dataclasses.replace(result(), scenario=on_map, arrival_time_s=arrival, snapshots={})
+
+
+def test_landscape_outputs_carry_its_crs_and_transform(tmp_path: Path) -> None:
+    made = _landscape_result(tmp_path)
+    write_outputs(made, tmp_path / "out")
+    for name in ("arrival_time.tif", "spread_rate.tif", "fireline_intensity.tif"):
+        with rasterio.open(tmp_path / "out" / name) as raster:
+            assert raster.crs == CRS_UTM13 and raster.transform == TRANSFORM, name
+    assert load_scenario(tmp_path / "out" / "scenario.toml") == made.scenario
+
+
+def test_landscape_head_fire_is_each_cells_own(tmp_path: Path) -> None:
+    made = _landscape_result(tmp_path)
+    rate, intensity = outputs.head_fire_at_ignition(made)
+    landscape = made.scenario.landscape
+    for (row, col), arrival in np.ndenumerate(made.arrival_time_s):
+        if np.isnan(arrival):
+            assert np.isnan(rate[row, col]) and np.isnan(intensity[row, col])
+            continue
+        weather = TWO_WINDS[1] if arrival >= 30.0 else TWO_WINDS[0]
+        slope_deg = math.degrees(math.atan(landscape.slope[row, col] / 100.0))
+        fire = surface_fire(int(landscape.fuel[row, col]), made.scenario.moisture, weather.wind_speed_mps,
+                            weather.wind_from_deg, slope_deg, float(landscape.aspect_deg[row, col]))  # fmt: skip
+        assert rate[row, col] == pytest.approx(fire.ros_max_mps, rel=1e-6), (row, col)
+        assert intensity[row, col] == pytest.approx(fire.fireline_intensity_kw_m, rel=1e-6), (row, col)
+
+
+def test_landscape_built_in_memory_leaves_no_output(tmp_path: Path) -> None:
+    made = _landscape_result(tmp_path)
+    in_memory = dataclasses.replace(made.scenario.landscape, source=None)
+    made = dataclasses.replace(made, scenario=dataclasses.replace(made.scenario, landscape=in_memory))
+    with pytest.raises(ScenarioError, match="built in memory"):
+        write_outputs(made, tmp_path / "out")
+    assert not (tmp_path / "out").exists()
+
+
+def test_forest_imports_no_rasterio() -> None:
+    """Only firedevs.gis may import rasterio: the forest package reads and writes rasters through it."""
+    import ast
+
+    import firedevs
+
+    offenders = []
+    for path in Path(firedevs.__file__).parent.rglob("*.py"):
+        if "gis" in path.relative_to(Path(firedevs.__file__).parent).parts:
+            continue
+        for node in ast.walk(ast.parse(path.read_text())):
+            names = [alias.name for alias in node.names] if isinstance(node, ast.Import) else []
+            names += [node.module or ""] if isinstance(node, ast.ImportFrom) else []
+            offenders += [f"{path.name}: {name}" for name in names if name.split(".")[0] == "rasterio"]
+    assert offenders == []

@@ -1,4 +1,10 @@
-"""Files of one run: the arrival-time GeoTIFF, the burned-area curve, a JSON summary and maps, all or none.
+"""Files of one run: GeoTIFFs of arrival time, head spread rate and fireline intensity, the burned-area
+curve, a JSON summary and maps, all or none.
+
+The GeoTIFFs lie on the landscape's grid and CRS (a scenario without a landscape gets a local grid in
+metres, with no CRS).  The spread rate and intensity of each burned cell are those of its head fire when it
+ignited, under the weather then in force, as FlamMap and FARSITE report them; they are computed here from
+the arrival times, not kept by the models.
 
 `write_outputs` writes into a temporary sibling of the output directory and renames it into place only
 once every file is written, so a failure never leaves a half-written output behind.
@@ -16,17 +22,18 @@ from collections.abc import Callable, Mapping
 from pathlib import Path
 
 import numpy as np
-import rasterio
 from PIL import Image
-from rasterio.errors import RasterioError
-from rasterio.transform import Affine
 
 from firedevs import __version__
-from firedevs.errors import FiredevsError
+from firedevs.errors import DataFileError, FiredevsError
+from firedevs.fire import surface_fire_grid
 from firedevs.forest.result import CellPhase, FireResult
 from firedevs.forest.scenario import scenario_to_toml
+from firedevs.gis import NO_FUEL, GeoReference, write_raster
 
 ARRIVAL_TIME_FILE = "arrival_time.tif"
+SPREAD_RATE_FILE = "spread_rate.tif"
+FIRELINE_INTENSITY_FILE = "fireline_intensity.tif"
 BURNED_AREA_FILE = "burned_area.csv"
 SUMMARY_FILE = "summary.json"
 SCENARIO_FILE = "scenario.toml"
@@ -47,6 +54,9 @@ _PALETTE = np.array([PHASE_COLOURS[phase] for phase in CellPhase], dtype=np.uint
 # Small grids are enlarged by an integer factor (each cell a square of pixels) to about this many pixels.
 MIN_MAP_PIXELS = 500
 _CSV_CHUNK_ROWS = 100_000
+# Burned cells per call of surface_fire_grid: its temporaries take some 1 kB per cell, so a fire of 10^8
+# cells is done in pieces of about 1 GB.
+_FIRE_CHUNK_CELLS = 1_000_000
 
 
 class OutputError(FiredevsError):
@@ -78,6 +88,7 @@ def write_outputs(result: FireResult, out_dir: Path) -> list[Path]:
         # mkdtemp makes it private (0700); the output should get the permissions a mkdir would give it.
         staging.chmod(0o777 & ~_umask())
         names = [writer(result, staging) for writer in _WRITERS]
+        names += _write_head_fire(result, staging)
         names += _write_maps(result, staging)
         _move_into_place(staging, out_dir)
     except BaseException as error:
@@ -86,7 +97,7 @@ def write_outputs(result: FireResult, out_dir: Path) -> list[Path]:
             shutil.rmtree(staging, ignore_errors=True)
         for parent in reversed(created_parents):
             _remove_if_empty(parent)
-        if isinstance(error, (OSError, RasterioError)):
+        if isinstance(error, (OSError, DataFileError)):
             raise OutputError(f"cannot write the outputs to {str(out_dir)!r}: {error}") from error
         raise
     return [out_dir / name for name in names]
@@ -148,22 +159,63 @@ def _move_into_place(staging: Path, out_dir: Path) -> None:
     shutil.rmtree(old, ignore_errors=True)
 
 
+def georeference(result: FireResult) -> GeoReference:
+    """Where the output rasters lie: the landscape's grid and CRS, else a local grid in metres (x east from
+    the west edge, y north from the south edge, row 0 north) with no CRS."""
+    landscape = result.scenario.landscape
+    if landscape is not None and landscape.georef is not None:
+        return landscape.georef
+    return GeoReference.local(result.scenario.grid.rows, result.scenario.grid.cell_size_m)
+
+
+def _write(result: FireResult, path: Path, array: np.ndarray, description: str, units_name: str) -> None:
+    tags = {"scenario": result.scenario.name, "form": result.form.value, "software": f"firedevs {__version__}"}
+    write_raster(path, array, georeference(result), description=description, units_name=units_name,
+                 nodata=math.nan, tags=tags)  # fmt: skip
+
+
 def _write_arrival_time(result: FireResult, directory: Path) -> str:
-    grid = result.scenario.grid
-    cell = grid.cell_size_m
-    # Local coordinates in metres: x east from the west edge, y north from the south edge, so row 0 is
-    # north.  No CRS: a scenario is not placed on the Earth (the GIS layer will carry its rasters' CRS).
-    transform = Affine(cell, 0.0, 0.0, 0.0, -cell, grid.rows * cell)
-    profile = {
-        "driver": "GTiff", "height": grid.rows, "width": grid.cols, "count": 1, "dtype": "float64",
-        "nodata": math.nan, "transform": transform, "compress": "deflate", "predictor": 3,
-        "BIGTIFF": "IF_SAFER",
-    }  # fmt: skip
-    with rasterio.open(directory / ARRIVAL_TIME_FILE, "w", **profile) as raster:
-        raster.write(result.arrival_time_s, 1)
-        raster.update_tags(1, units="s", description="time the cell started burning; NaN: never ignited")
-        raster.update_tags(scenario=result.scenario.name, form=result.form.value, software=f"firedevs {__version__}")
+    _write(result, directory / ARRIVAL_TIME_FILE, result.arrival_time_s,
+           "time the cell started burning; NaN: never ignited", "s")  # fmt: skip
     return ARRIVAL_TIME_FILE
+
+
+def head_fire_at_ignition(result: FireResult) -> tuple[np.ndarray, np.ndarray]:
+    """The head fire's spread rate (m/s) and Byram's fireline intensity (kW/m) of each burned cell when it
+    ignited: from its own fuel, slope and aspect and the weather in force at its arrival time (an entry
+    is in force from its time on).  float32 rasters, NaN where the cell never burned."""
+    scenario = result.scenario
+    landscape = scenario.cell_landscape()
+    shape = (scenario.grid.rows, scenario.grid.cols)
+    rate = np.full(shape, np.nan, dtype=np.float32)
+    intensity = np.full(shape, np.nan, dtype=np.float32)
+    weather_times = np.array([entry.time_s for entry in scenario.weather])
+    wind_mps = np.array([entry.wind_speed_mps for entry in scenario.weather])
+    wind_from_deg = np.array([entry.wind_from_deg for entry in scenario.weather])
+    options = scenario.spread_options()
+    burned = np.flatnonzero(~np.isnan(result.arrival_time_s))
+    for start in range(0, burned.size, _FIRE_CHUNK_CELLS):
+        cells = np.unravel_index(burned[start : start + _FIRE_CHUNK_CELLS], shape)
+        fuel = np.asarray(landscape.fuel[cells])
+        if np.any(fuel == NO_FUEL):
+            raise FiredevsError(f"the run ignited {int(np.count_nonzero(fuel == NO_FUEL))} cells that have no fuel")
+        # The weather entry in force at each arrival: the last one at or before it (the first is at time 0).
+        entry = np.searchsorted(weather_times, result.arrival_time_s[cells], side="right") - 1
+        fire = surface_fire_grid(
+            fuel, scenario.moisture, wind_mps[entry], wind_from_deg[entry], landscape.slope_deg_at(cells),
+            np.asarray(landscape.aspect_deg[cells], dtype=np.float64), options,
+        )  # fmt: skip
+        rate[cells] = fire.ros_max_mps
+        intensity[cells] = fire.fireline_intensity_kw_m
+    return rate, intensity
+
+
+def _write_head_fire(result: FireResult, directory: Path) -> list[str]:
+    rate, intensity = head_fire_at_ignition(result)
+    _write(result, directory / SPREAD_RATE_FILE, rate, "head fire spread rate at ignition; NaN: never ignited", "m/s")
+    _write(result, directory / FIRELINE_INTENSITY_FILE, intensity,
+           "head fire fireline intensity (Byram) at ignition; NaN: never ignited", "kW/m")  # fmt: skip
+    return [SPREAD_RATE_FILE, FIRELINE_INTENSITY_FILE]
 
 
 def _write_burned_area(result: FireResult, directory: Path) -> str:
@@ -192,6 +244,8 @@ def summary(result: FireResult) -> dict[str, object]:
         "report_times_s": list(result.scenario.report_times_s),
         "burned_ha_at": {time_label(t): result.burned_ha_at(t) for t in result.scenario.report_times_s},
         "maps": {time_label(t): map_file_name(t) for t in sorted(result.snapshots)},
+        "rasters": {"arrival_time_s": ARRIVAL_TIME_FILE, "spread_rate_mps": SPREAD_RATE_FILE,
+                    "fireline_intensity_kw_m": FIRELINE_INTENSITY_FILE},
         "wall_s": result.wall_s,
         "simulate_s": result.simulate_s,
         "build_s": result.build_s,
