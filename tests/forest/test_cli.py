@@ -5,6 +5,7 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -12,10 +13,14 @@ from pathlib import Path
 import numpy as np
 import pytest
 import rasterio
+from rasterio.crs import CRS
+from rasterio.transform import Affine
 
 from firedevs.cli import forest_commands, main
-from firedevs.forest.scenario import BUILTIN_SCENARIOS, Form, load_scenario
+from firedevs.forest.scenario import BUILTIN_SCENARIOS, Form, Grid, load_scenario
 from firedevs.forest.worker import FormRun
+
+from ..gis.rasters import TRANSFORM, flatland_lcp, landfire, write_layers, write_tif
 
 # 20 x 20 cells: two ignitions at different times, a wind change mid-fire, a nonflammable wall.
 TINY = """\
@@ -83,8 +88,8 @@ def test_run(tiny: Path, tmp_path: Path, form: str, capsys: pytest.CaptureFixtur
     printed = capsys.readouterr().out
     assert f"scenario tiny, {form} form: 20 x 20 cells of 1 m" in printed and f"to {out}" in printed
     names = {path.name for path in out.iterdir()}
-    assert names == {"arrival_time.tif", "burned_area.csv", "summary.json", "scenario.toml",
-                     "map_t10.png", "map_t40.png", "map_t200.png"}  # fmt: skip
+    assert names == {"arrival_time.tif", "spread_rate.tif", "fireline_intensity.tif", "burned_area.csv",
+                     "summary.json", "scenario.toml", "map_t10.png", "map_t40.png", "map_t200.png"}  # fmt: skip
     summary = json.loads((out / "summary.json").read_text())
     assert summary["form"] == form and summary["scenario"] == "tiny"
     with rasterio.open(out / "arrival_time.tif") as raster:
@@ -317,3 +322,162 @@ def test_closed_stdout_is_no_traceback() -> None:
     _, stderr = process.communicate()
     assert process.returncode == 1
     assert b"Traceback" not in stderr
+
+
+# --- Landscape scenarios: bad input through the installed command ------------------------------------------
+# Each case breaks one file or key of a valid landscape scenario and runs `firedevs run scenario.toml --out
+# DIR` in its own process: exit status 2, a message naming the file and the problem, and no output.
+
+LANDSCAPE = """\
+name = "on-the-map"
+
+[landscape]
+fuel = "fuel.tif"
+slope = "slope.tif"
+slope_units = "degrees"
+aspect = "aspect.tif"
+
+[moisture]
+dead_1h = 0.06
+dead_10h = 0.07
+dead_100h = 0.08
+live_herb = 0.6
+live_woody = 0.9
+
+[[weather]]
+time_s = 0.0
+wind_speed_mps = 2.0
+wind_from_deg = 270.0
+
+[[ignition]]
+x = 651075.0
+y = 4511640.0
+time_s = 0.0
+"""
+LAYER_SHAPE = (4, 5)
+
+
+def _landscape_dir(tmp_path: Path) -> Path:
+    directory = tmp_path / "input"
+    directory.mkdir()
+    write_layers(directory, np.full(LAYER_SHAPE, 102, np.int16), np.full(LAYER_SHAPE, 12.0, np.float32),
+                 np.full(LAYER_SHAPE, 90, np.int16))  # fmt: skip
+    (directory / "scenario.toml").write_text(LANDSCAPE)
+    return directory
+
+
+def _run_cli(scenario: Path, out: Path) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([str(FIREDEVS), "run", str(scenario), "--out", str(out)], capture_output=True, text=True,
+                          timeout=120)  # fmt: skip
+
+
+def _bad_slope(value: float):
+    def breaks(directory: Path) -> None:
+        slope = np.full(LAYER_SHAPE, 12.0, np.float32)
+        slope[2, 3] = value
+        write_tif(directory / "slope.tif", slope)
+
+    return breaks
+
+
+def _truncate(name: str):
+    def breaks(directory: Path) -> None:
+        rng = np.random.default_rng(11)  # noise, so that compression cannot shrink the pixels into the header
+        write_tif(directory / name, rng.integers(0, 30, size=(300, 300)).astype(np.int16))
+        data = (directory / name).read_bytes()
+        (directory / name).write_bytes(data[: len(data) // 2])
+
+    return breaks
+
+
+def _edit_toml(old: str, new: str):
+    def breaks(directory: Path) -> None:
+        text = (directory / "scenario.toml").read_text()
+        assert text.count(old) == 1, old
+        (directory / "scenario.toml").write_text(text.replace(old, new))
+
+    return breaks
+
+
+LANDSCAPE_BAD_INPUT = {
+    "shape": (lambda d: write_tif(d / "slope.tif", np.zeros((4, 6), np.float32)),
+              r"slope layer '.*slope.tif': shape \(4, 6\) \(rows, cols\) differs from the fuel layer's \(4, 5\)"),
+    "transform": (lambda d: write_tif(d / "aspect.tif", np.zeros(LAYER_SHAPE, np.int16),
+                                      transform=TRANSFORM @ Affine.translation(1, 0)),
+                  r"aspect layer '.*aspect.tif': transform .* differs from the fuel layer's"),
+    "crs": (lambda d: write_tif(d / "aspect.tif", np.zeros(LAYER_SHAPE, np.int16), crs=CRS.from_epsg(4326)),
+            r"aspect layer '.*aspect.tif': CRS EPSG:4326 differs from the fuel layer's EPSG:32613"),
+    "unreadable": (lambda d: (d / "fuel.tif").write_bytes(b"II*\x00garbage"),
+                   r"fuel layer '.*fuel.tif': cannot read it as a raster"),
+    "truncated": (_truncate("fuel.tif"), r"fuel layer '.*fuel.tif': cannot read it as a raster"),
+    "missing": (lambda d: (d / "aspect.tif").unlink(), r"aspect layer '.*aspect.tif': no such file"),
+    "steep": (_bad_slope(91.0), r"slope layer '.*slope.tif': 1 cell is \(first at row 2, col 3, .*outside \[0, 90\)"),
+    "negative": (_bad_slope(-1.0), r"slope layer '.*slope.tif': .*outside \[0, 90\) degrees"),
+    "nan": (_bad_slope(math.nan), r"slope layer '.*slope.tif': 1 cell is .*NaN but NaN is not the layer's nodata"),
+    "fuel codes": (lambda d: write_tif(d / "fuel.tif", np.array([[102, 14, 14, 102, 0]] * 4, np.int16)),
+                   r"fuel layer '.*fuel.tif': 12 cells are \(first at row 0, col 1, x 651045, y 4\.51168e\+06\) "
+                   r"not a fuel model \(codes 0, 14"),
+    "outside": (_edit_toml("x = 651075.0", "x = 651200.0"),
+                r"scenario.toml: \[\[ignition\]\] 1: x 651200, y 4\.51164e\+06 is outside the landscape"),
+    "outside row": (_edit_toml("x = 651075.0\ny = 4511640.0", "row = 4\ncol = 0"),
+                    r"scenario.toml: \[\[ignition\]\] 1: row 4 is outside the grid \(rows 0\.\.3\)"),
+    "grid too": (_edit_toml("[moisture]", "[grid]\nrows = 4\ncols = 5\ncell_size_m = 30.0\n\n[moisture]"),
+                 r"scenario.toml: \[grid\]: a scenario with a \[landscape\]"),
+}  # fmt: skip
+
+
+@pytest.mark.parametrize("case", LANDSCAPE_BAD_INPUT)
+def test_run_bad_landscape(tmp_path: Path, case: str) -> None:
+    directory = _landscape_dir(tmp_path)
+    breaks, message = LANDSCAPE_BAD_INPUT[case]
+    breaks(directory)
+    out = tmp_path / "out"
+    done = _run_cli(directory / "scenario.toml", out)
+    assert done.returncode == 2, done.stderr
+    assert done.stderr.startswith("firedevs: error: ") and "Traceback" not in done.stderr
+    assert re.search(message, done.stderr), done.stderr
+    assert str(directory / "scenario.toml") in done.stderr  # which scenario, besides which layer
+    assert not out.exists() and sorted(p.name for p in tmp_path.iterdir()) == ["input"]
+
+
+def test_the_valid_landscape_scenario_loads(tmp_path: Path) -> None:
+    # The cases above fail for the one reason each introduces, not for one shared by the unbroken scenario.
+    scenario = load_scenario(_landscape_dir(tmp_path) / "scenario.toml")
+    assert scenario.grid.rows == 4 and scenario.ignitions[0].row == 2
+
+
+def test_run_truncated_lcp(tmp_path: Path) -> None:
+    cut = tmp_path / "cut.lcp"
+    cut.write_bytes(flatland_lcp().read_bytes()[:60_000])
+    scenario = tmp_path / "scenario.toml"
+    scenario.write_text(LANDSCAPE.replace('fuel = "fuel.tif"\nslope = "slope.tif"\nslope_units = "degrees"\n'
+                                          'aspect = "aspect.tif"', 'lcp = "cut.lcp"'))  # fmt: skip
+    done = _run_cli(scenario, tmp_path / "out")
+    assert done.returncode == 2 and re.search(r"LCP .*'.*cut\.lcp'.*cannot read", done.stderr), done.stderr
+    assert not (tmp_path / "out").exists()
+
+
+def test_run_landfire_slope_in_the_wrong_units(tmp_path: Path) -> None:
+    """LANDFIRE's slope layer is in percent (up to 109 % here); declared as degrees, it is refused."""
+    names = {"fuel": "LC22_F40_230", "slope": "LC20_SlpP_220", "aspect": "LC20_Asp_220"}
+    table = "\n".join(f'{key} = "{landfire(name)}"' for key, name in names.items())
+    scenario = tmp_path / "scenario.toml"
+    scenario.write_text(LANDSCAPE.replace('fuel = "fuel.tif"\nslope = "slope.tif"\nslope_units = "degrees"\n'
+                                          'aspect = "aspect.tif"', f'{table}\nslope_units = "degrees"')
+                        .replace("x = 651075.0\ny = 4511640.0", "row = 300\ncol = 300"))  # fmt: skip
+    done = _run_cli(scenario, tmp_path / "out")
+    assert done.returncode == 2, done.stderr
+    assert re.search(r"slope layer '.*LC20_SlpP_220.tif': .* outside \[0, 90\) degrees \(values from 90 to 109\)",
+                     done.stderr), done.stderr  # fmt: skip
+    # Declared as percent, the same files load.
+    scenario.write_text(scenario.read_text().replace('slope_units = "degrees"', 'slope_units = "percent"'))
+    assert load_scenario(scenario).grid == Grid(613, 549, 30.0)
+    assert not (tmp_path / "out").exists()
+
+
+def test_compare_bad_landscape_starts_no_worker(tmp_path: Path) -> None:
+    directory = _landscape_dir(tmp_path)
+    (directory / "fuel.tif").write_bytes(b"nothing")
+    done = subprocess.run([str(FIREDEVS), "compare", str(directory / "scenario.toml")], capture_output=True,
+                          text=True, timeout=120)  # fmt: skip
+    assert done.returncode == 2 and "fuel layer" in done.stderr and "running the" not in done.stderr

@@ -41,7 +41,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "run",
         help="simulate a wildfire scenario and write its maps, arrival times and burned area",
         description="Simulate one scenario in one form, print a short table, and write arrival_time.tif, "
-        "burned_area.csv, summary.json, scenario.toml and a map_t<seconds>.png per report time into --out.",
+        "spread_rate.tif and fireline_intensity.tif (on the landscape's grid and CRS), burned_area.csv, "
+        "summary.json, scenario.toml and a map_t<seconds>.png per report time into --out.  A scenario that "
+        "cannot be read (its TOML or its landscape's rasters) exits with status 2 and writes nothing.",
     )
     run.add_argument("scenario", nargs="?", default=DEFAULT_SCENARIO, help=scenario_help)
     run.add_argument(
