@@ -7,6 +7,7 @@ import dataclasses
 import json
 import math
 import os
+import tomllib
 from pathlib import Path
 
 import numpy as np
@@ -433,13 +434,25 @@ def test_landscape_head_fire_is_each_cells_own(tmp_path: Path) -> None:
         assert intensity[row, col] == pytest.approx(fire.fireline_intensity_kw_m, rel=1e-6), (row, col)
 
 
-def test_landscape_built_in_memory_leaves_no_output(tmp_path: Path) -> None:
+def test_landscape_built_in_memory_is_written_beside_the_scenario(tmp_path: Path) -> None:
     made = _landscape_result(tmp_path)
-    in_memory = dataclasses.replace(made.scenario.landscape, source=None)
+    read = made.scenario.landscape
+    # Built in memory: uint8 fuel (no room for NO_FUEL), float64 slopes, and an elevation layer.
+    in_memory = dataclasses.replace(read, fuel=read.fuel.astype(np.uint8), slope=read.slope.astype(np.float64),
+                                    elevation_m=np.full(read.fuel.shape, 250, np.int16), source=None)  # fmt: skip
     made = dataclasses.replace(made, scenario=dataclasses.replace(made.scenario, landscape=in_memory))
-    with pytest.raises(ScenarioError, match="built in memory"):
-        write_outputs(made, tmp_path / "out")
-    assert not (tmp_path / "out").exists()
+    paths = write_outputs(made, tmp_path / "out")
+    assert tomllib.loads((tmp_path / "out" / "scenario.toml").read_text())["landscape"] == {
+        "fuel": "landscape/fuel.tif", "slope": "landscape/slope.tif", "aspect": "landscape/aspect.tif",
+        "elevation": "landscape/elevation.tif", "slope_units": "percent"}  # fmt: skip
+    (tmp_path / "out").rename(tmp_path / "moved")  # relative paths: the output may be moved as a whole
+    again = load_scenario(tmp_path / "moved" / "scenario.toml").landscape
+    for name in ("fuel", "slope", "aspect_deg", "elevation_m"):
+        np.testing.assert_array_equal(getattr(again, name), getattr(in_memory, name))
+    assert (again.slope.dtype, again.aspect_deg.dtype, again.elevation_m.dtype) == (np.float64, np.int16, np.int16)
+    assert again.fuel.dtype == np.int16  # uint8 codes are read widened, to hold NO_FUEL
+    assert again.georef == in_memory.georef and again.slope_units is SlopeUnits.PERCENT
+    assert "landscape" not in {path.name for path in paths}  # the returned list names the files of DIR itself
 
 
 def test_forest_imports_no_rasterio() -> None:

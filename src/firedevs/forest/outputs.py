@@ -19,6 +19,7 @@ import os
 import shutil
 import tempfile
 from collections.abc import Callable, Mapping
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -29,7 +30,7 @@ from firedevs.errors import DataFileError, FiredevsError
 from firedevs.fire import surface_fire_grid
 from firedevs.forest.result import CellPhase, FireResult
 from firedevs.forest.scenario import scenario_to_toml
-from firedevs.gis import NO_FUEL, GeoReference, write_raster
+from firedevs.gis import NO_FUEL, GeoReference, LandscapeSource, write_raster
 
 ARRIVAL_TIME_FILE = "arrival_time.tif"
 SPREAD_RATE_FILE = "spread_rate.tif"
@@ -37,6 +38,8 @@ FIRELINE_INTENSITY_FILE = "fireline_intensity.tif"
 BURNED_AREA_FILE = "burned_area.csv"
 SUMMARY_FILE = "summary.json"
 SCENARIO_FILE = "scenario.toml"
+# Where the layers of a landscape built in memory are written, so that scenario.toml can name them.
+LANDSCAPE_DIR = "landscape"
 
 # The spec's colours (section 5.1): yellow front, pink, orange, red and light grey burning phases, black
 # ash; it does not say how unburned or nonflammable cells look, so a grass green and a blue-grey.
@@ -265,8 +268,36 @@ def _write_summary(result: FireResult, directory: Path) -> str:
 
 def _write_scenario(result: FireResult, directory: Path) -> str:
     # The run's exact inputs beside its outputs, so it can be repeated: firedevs run DIR/scenario.toml.
-    (directory / SCENARIO_FILE).write_text(scenario_to_toml(result.scenario))
+    scenario = result.scenario
+    landscape = scenario.landscape
+    if landscape is not None and landscape.source is None:
+        scenario = replace(scenario, landscape=replace(landscape, source=_write_landscape(result, directory)))
+    (directory / SCENARIO_FILE).write_text(scenario_to_toml(scenario, relative_to=directory))
     return SCENARIO_FILE
+
+
+def _write_landscape(result: FireResult, directory: Path) -> LandscapeSource:
+    """The layers of a landscape built in memory, as GeoTIFFs in DIR/landscape/ (in their own dtypes)."""
+    landscape = result.scenario.landscape
+    layers_dir = directory / LANDSCAPE_DIR
+    layers_dir.mkdir()
+    paths = {name: layers_dir / f"{name}.tif" for name in ("fuel", "slope", "aspect")}
+    if landscape.elevation_m is not None:
+        paths["elevation"] = layers_dir / "elevation.tif"
+    # Unsigned fuel codes cannot hold NO_FUEL, so have no nodata; signed ones mark their NO_FUEL cells so.
+    fuel_nodata = NO_FUEL if np.asarray(landscape.fuel).dtype.kind == "i" else None
+    layers = {
+        "fuel": (landscape.fuel, "fuel model code", "code", fuel_nodata),
+        "slope": (landscape.slope, "slope", landscape.slope_units.value, None),
+        "aspect": (landscape.aspect_deg, "aspect, the direction the slope faces, clockwise from north", "degrees",
+                   None),
+        "elevation": (landscape.elevation_m, "elevation", "m", None),
+    }  # fmt: skip
+    for name, path in paths.items():
+        array, description, units_name, nodata = layers[name]
+        write_raster(path, np.ascontiguousarray(array), georeference(result), description=description,
+                     units_name=units_name, nodata=nodata)  # fmt: skip
+    return LandscapeSource(slope_units=landscape.slope_units, **paths)
 
 
 def map_image(phases: np.ndarray) -> Image.Image:

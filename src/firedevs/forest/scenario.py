@@ -622,28 +622,35 @@ def _toml_string(value: str) -> str:
     return json.dumps(value, ensure_ascii=False)
 
 
-def _landscape_lines(landscape: Landscape) -> list[str]:
+def _landscape_lines(landscape: Landscape, relative_to: Path | None) -> list[str]:
     source = landscape.source
     if source is None:
         _fail("[landscape]", "this landscape was built in memory, not read from files, so a scenario file cannot "
                              "name it; write its layers as GeoTIFFs and read them with firedevs.gis")  # fmt: skip
+
+    def named(path: Path) -> str:
+        if relative_to is not None and path.is_relative_to(Path(relative_to).absolute()):
+            return _toml_string(str(path.relative_to(Path(relative_to).absolute())))
+        return _toml_string(str(path))
+
     if source.lcp is not None:
-        return ["[landscape]", f"lcp = {_toml_string(str(source.lcp))}"]
+        return ["[landscape]", f"lcp = {named(source.lcp)}"]
     lines = ["[landscape]"]
     for key in ("fuel", "slope", "aspect", "elevation"):
         if getattr(source, key) is not None:
-            lines.append(f"{key} = {_toml_string(str(getattr(source, key)))}")
+            lines.append(f"{key} = {named(getattr(source, key))}")
     lines.append(f'slope_units = "{source.slope_units.value}"')
     return lines
 
 
-def scenario_to_toml(scenario: Scenario) -> str:
+def scenario_to_toml(scenario: Scenario, *, relative_to: str | os.PathLike[str] | None = None) -> str:
     """The scenario as a TOML document that `load_scenario` reads back to an equal scenario; a landscape is
-    named by the absolute paths of the files it was read from."""
+    named by the absolute paths of the files it was read from, or by paths relative to `relative_to` for
+    the files inside that directory (where the TOML file will be)."""
     grid, moisture, terrain = scenario.grid, scenario.moisture, scenario.terrain
     lines = [f'name = "{scenario.name}"', ""]  # the name's characters need no escaping (see _NAME)
     if scenario.landscape is not None:
-        lines += _landscape_lines(scenario.landscape)
+        lines += _landscape_lines(scenario.landscape, relative_to)
     else:
         lines += [
             "[grid]",
