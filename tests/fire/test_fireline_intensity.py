@@ -45,7 +45,9 @@ def _behave_intensity_kw_m(code: int, moisture: FuelMoisture, wind_mps: float, s
 
 
 @pytest.mark.parametrize(("code", "moisture", "wind_slope"), list(itertools.product(CODES, MOISTURES, WIND_SLOPE)))
-def test_fireline_intensity_agrees_with_behave(code: int, moisture: FuelMoisture, wind_slope: tuple[float, float]) -> None:
+def test_fireline_intensity_agrees_with_behave(
+    code: int, moisture: FuelMoisture, wind_slope: tuple[float, float]
+) -> None:
     wind, slope = wind_slope
     ours = surface_fire(code, moisture, wind, 0.0, slope, 0.0, BEHAVE_OPTIONS)
     rate, intensity = _behave_intensity_kw_m(code, moisture, wind, slope)

@@ -415,10 +415,10 @@ LANDSCAPE_BAD_INPUT = {
     "negative": (_bad_slope(-1.0), r"slope layer '.*slope.tif': .*outside \[0, 90\) degrees"),
     "nan": (_bad_slope(math.nan), r"slope layer '.*slope.tif': 1 cell is .*NaN but NaN is not the layer's nodata"),
     "fuel codes": (lambda d: write_tif(d / "fuel.tif", np.array([[102, 14, 14, 102, 0]] * 4, np.int16)),
-                   r"fuel layer '.*fuel.tif': 12 cells are \(first at row 0, col 1, x 651045, y 4\.51168e\+06\) "
+                   r"fuel layer '.*fuel.tif': 12 cells are \(first at row 0, col 1, x 651045, y 4511685\) "
                    r"not a fuel model \(codes 0, 14"),
     "outside": (_edit_toml("x = 651075.0", "x = 651200.0"),
-                r"scenario.toml: \[\[ignition\]\] 1: x 651200, y 4\.51164e\+06 is outside the landscape"),
+                r"scenario.toml: \[\[ignition\]\] 1: x 651200, y 4511640 is outside the landscape"),
     "outside row": (_edit_toml("x = 651075.0\ny = 4511640.0", "row = 4\ncol = 0"),
                     r"scenario.toml: \[\[ignition\]\] 1: row 4 is outside the grid \(rows 0\.\.3\)"),
     "grid too": (_edit_toml("[moisture]", "[grid]\nrows = 4\ncols = 5\ncell_size_m = 30.0\n\n[moisture]"),

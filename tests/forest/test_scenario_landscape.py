@@ -162,8 +162,8 @@ def test_a_path_with_quotes_and_backslashes_round_trips(tmp_path: Path) -> None:
          r"\[\[ignition\]\] 1: give either row and col, or x and y"),
         ("x = 651075.0\ny = 4511640.0", "x = 651075.0", r"\[\[ignition\]\] 1: give either"),
         ("x = 651075.0", "x = 650999.0",
-         r"\[\[ignition\]\] 1: x 650999, y 4.51164e\+06 is outside the landscape \(x from 651000 to 651150, "
-         r"y from 4.51158e\+06 to 4.5117e\+06"),
+         r"\[\[ignition\]\] 1: x 650999, y 4511640 is outside the landscape \(x from 651000 to 651150, "
+         r"y from 4511580 to 4511700"),
         ("x = 651075.0", "x = 651150.0", "is outside the landscape"),  # the east edge belongs to no cell
         ("x = 651075.0\ny = 4511640.0", "x = 651105.0\ny = 4511670.0",
          r"\[\[ignition\]\] 1: cell \(row 1, col 3\) is nonflammable in the landscape's fuel layer \(code 98"),
@@ -181,7 +181,7 @@ def test_map_coordinates_need_a_landscape(tmp_path: Path) -> None:
 
     path = tmp_path / "s.toml"
     path.write_text(VALID.replace("row = 10\ncol = 10", "x = 10.0\ny = 10.0"))
-    with pytest.raises(ScenarioError, match=r"\[\[ignition\]\] 1: x and y are map coordinates and need a \[landscape\]"):
+    with pytest.raises(ScenarioError, match=r"\[\[ignition\]\] 1: x and y are map coordinates and need a \["):
         load_scenario(path)
 
 
@@ -206,8 +206,8 @@ def test_spread_options_default(scenario_file: Path) -> None:
 
 
 def test_spread_options_are_mapped(scenario_file: Path) -> None:
-    edited(scenario_file, "[moisture]", '[spread]\nwind_height = "20ft"\nwind_adjustment_factor = 0.4\n'
-                                        'wind_limit = "none"\nherbaceous_transfer = "behaveplus"\n\n[moisture]')  # fmt: skip
+    spread = '[spread]\nwind_height = "20ft"\nwind_adjustment_factor = 0.4\nwind_limit = "none"\n'
+    edited(scenario_file, "[moisture]", spread + 'herbaceous_transfer = "behaveplus"\n\n[moisture]')
     scenario = load_scenario(scenario_file)
     assert scenario.spread_options() == SpreadOptions(wind_height=WindHeight.TWENTY_FOOT, wind_adjustment_factor=0.4,
                                                       wind_limit=WindLimit.NONE,

@@ -145,7 +145,7 @@ def test_raster_without_georeference_is_refused(tmp_path: Path) -> None:
 @pytest.mark.parametrize(
     ("value", "units", "message"),
     [
-        (90.0, SlopeUnits.DEGREES, r"1 cell is \(first at row 1, col 2, x 651075, y 4.51166e\+06\) outside \[0, 90\)"),
+        (90.0, SlopeUnits.DEGREES, r"1 cell is \(first at row 1, col 2, x 651075, y 4511655\) outside \[0, 90\)"),
         (-2.0, SlopeUnits.DEGREES, r"outside \[0, 90\) degrees \(values from -2 to -2\)"),
         (-2.0, SlopeUnits.PERCENT, r"outside slopes >= 0 percent"),
     ],
@@ -175,7 +175,7 @@ def test_unknown_fuel_codes_give_count_and_location(tmp_path: Path) -> None:
     fuel = np.array([[1, 14, 2], [0, 14, 1]], dtype=np.int16)
     # The first in row-major order is (0, 1), whose centre is at x = 651000 + 1.5 * 30, y = 4511700 - 0.5 * 30.
     with pytest.raises(DataFileError, match=r"fuel layer '.*fuel.tif': 3 cells are \(first at row 0, col 1, "
-                                            r"x 651045, y 4.51168e\+06\) not a fuel model \(codes 0, 14;"):  # fmt: skip
+                                            r"x 651045, y 4511685\) not a fuel model \(codes 0, 14;"):  # fmt: skip
         read(write_layers(tmp_path, fuel))
 
 

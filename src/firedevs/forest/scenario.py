@@ -445,14 +445,14 @@ def _check_keys(where: str, table: Mapping[str, Any], required: tuple[str, ...],
         _fail(where, f"missing key{'s' * (len(missing) > 1)} {', '.join(map(repr, missing))}")
 
 
-def _table(document: Mapping[str, Any], key: str, keys: tuple[tuple[str, ...], tuple[str, ...]] | None = None) -> Mapping[str, Any]:
+def _table(document: Mapping[str, Any], key: str) -> Mapping[str, Any]:
     """The table `key` after checking its keys; an empty one if it is an optional table left out."""
     if key not in document:
         return {}
     table = document[key]
     if not isinstance(table, dict):
         _fail(key, f"must be a table [{key}], got {_describe(table)}")
-    _check_keys(f"[{key}]", table, *(keys or _TABLE_KEYS[key]))
+    _check_keys(f"[{key}]", table, *_TABLE_KEYS[key])
     return table
 
 
@@ -472,6 +472,11 @@ def _moisture_from(table: Mapping[str, Any]) -> FuelMoisture:
         return FuelMoisture(**values)
     except FireInputError as error:
         _fail(f"[moisture] {error.argument}", _reason(error))
+
+
+def _option(spread: Mapping[str, Any], key: str, kind: type[enum.Enum], default: enum.Enum) -> enum.Enum:
+    """The [spread] option `key` as a member of `kind`, by its value."""
+    return kind(_choice(f"[spread] {key}", spread.get(key, default.value), tuple(member.value for member in kind)))
 
 
 def _choice(where: str, value: object, choices: tuple[str, ...]) -> str:
@@ -524,8 +529,9 @@ def _ignition_from(number: int, entry: Mapping[str, Any], landscape: Landscape |
     row, col = landscape.georef.cell_of(x, y)
     if not (0 <= row < landscape.rows and 0 <= col < landscape.cols):
         a, _, c, _, e, f = landscape.georef.transform
-        _fail(where, f"x {x:g}, y {y:g} is outside the landscape (x from {c:g} to {c + a * landscape.cols:g}, "
-                     f"y from {f + e * landscape.rows:g} to {f:g}, in its CRS)")  # fmt: skip
+        east, south = c + a * landscape.cols, f + e * landscape.rows
+        _fail(where, f"x {x:.10g}, y {y:.10g} is outside the landscape (x from {c:.10g} to {east:.10g}, "
+                     f"y from {south:.10g} to {f:.10g}, in its CRS)")  # fmt: skip
     return Ignition(row=row, col=col, time_s=entry["time_s"])
 
 
@@ -574,11 +580,9 @@ def scenario_from_dict(document: Mapping[str, Any], base_dir: str | os.PathLike[
         landscape=landscape,
         wind_height=WindHeight(height),
         wind_adjustment_factor=spread.get("wind_adjustment_factor"),
-        wind_limit=WindLimit(_choice("[spread] wind_limit", spread.get("wind_limit", WindLimit.ROTHERMEL_1972.value),
-                                     tuple(limit.value for limit in WindLimit))),  # fmt: skip
-        herbaceous_transfer=HerbaceousTransfer(_choice(
-            "[spread] herbaceous_transfer", spread.get("herbaceous_transfer", HerbaceousTransfer.SCOTT_BURGAN_2005.value),
-            tuple(transfer.value for transfer in HerbaceousTransfer))),  # fmt: skip
+        wind_limit=_option(spread, "wind_limit", WindLimit, WindLimit.ROTHERMEL_1972),
+        herbaceous_transfer=_option(spread, "herbaceous_transfer", HerbaceousTransfer,
+                                    HerbaceousTransfer.SCOTT_BURGAN_2005),  # fmt: skip
     )
 
 

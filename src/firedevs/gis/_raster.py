@@ -114,7 +114,7 @@ def _count_and_first(mask: np.ndarray, transform: Affine) -> str:
     count = int(np.count_nonzero(mask))
     row, col = np.unravel_index(int(np.argmax(mask)), mask.shape)
     x, y = transform.c + transform.a * (col + 0.5), transform.f + transform.e * (row + 0.5)  # north-up, checked
-    return f"{count:,} cell{'s are' if count > 1 else ' is'} (first at row {row}, col {col}, x {x:.6g}, y {y:.6g})"
+    return f"{count:,} cell{'s are' if count > 1 else ' is'} (first at row {row}, col {col}, x {x:.10g}, y {y:.10g})"
 
 
 def _check_same_grid(reference: _Layer, layer: _Layer) -> None:
