@@ -454,19 +454,3 @@ def test_landscape_built_in_memory_is_written_beside_the_scenario(tmp_path: Path
     assert again.georef == in_memory.georef and again.slope_units is SlopeUnits.PERCENT
     assert "landscape" not in {path.name for path in paths}  # the returned list names the files of DIR itself
 
-
-def test_forest_imports_no_rasterio() -> None:
-    """Only firedevs.gis may import rasterio: the forest package reads and writes rasters through it."""
-    import ast
-
-    import firedevs
-
-    offenders = []
-    for path in Path(firedevs.__file__).parent.rglob("*.py"):
-        if "gis" in path.relative_to(Path(firedevs.__file__).parent).parts:
-            continue
-        for node in ast.walk(ast.parse(path.read_text())):
-            names = [alias.name for alias in node.names] if isinstance(node, ast.Import) else []
-            names += [node.module or ""] if isinstance(node, ast.ImportFrom) else []
-            offenders += [f"{path.name}: {name}" for name in names if name.split(".")[0] == "rasterio"]
-    assert offenders == []

@@ -286,3 +286,36 @@ def test_write_raster_failure_names_the_file(tmp_path: Path) -> None:
     path = tmp_path / "missing-dir" / "out.tif"
     with pytest.raises(DataFileError, match=f"cannot write raster '{path}'"):
         write_raster(path, np.zeros((2, 2)), GeoReference.local(2, 1.0), description="d", units_name="s", nodata=None)
+
+
+def test_values_under_another_layers_nodata_are_not_checked(tmp_path: Path) -> None:
+    """A cell without slope data is nonflammable: its fuel code and aspect are never used, so not refused."""
+    fuel = FUEL.copy()
+    fuel[0, 0] = 14  # no fuel model
+    slope = np.full((2, 3), 5, dtype=np.int16)
+    slope[0, 0] = -9999
+    aspect = np.full((2, 3), 5, dtype=np.int16)
+    aspect[0, 0] = 999
+    layers = write_layers(tmp_path, fuel, aspect=aspect)
+    write_tif(layers["slope"], slope, nodata=-9999)
+    landscape = read(layers)
+    assert landscape.fuel[0, 0] == NO_FUEL and landscape.nonflammable()[0, 0]
+    assert landscape.aspect_deg[0, 0] == 0 and landscape.slope[0, 0] == 0
+
+
+def test_only_gis_imports_rasterio() -> None:
+    """The forest package and the CLI read and write rasters through firedevs.gis, never rasterio itself."""
+    import ast
+
+    import firedevs
+
+    package = Path(firedevs.__file__).parent
+    offenders = []
+    for path in package.rglob("*.py"):
+        if path.relative_to(package).parts[0] == "gis":
+            continue
+        for node in ast.walk(ast.parse(path.read_text())):
+            names = [alias.name for alias in node.names] if isinstance(node, ast.Import) else []
+            names += [node.module or ""] if isinstance(node, ast.ImportFrom) else []
+            offenders += [f"{path.relative_to(package)}: {name}" for name in names if name.split(".")[0] == "rasterio"]
+    assert offenders == []

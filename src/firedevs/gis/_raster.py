@@ -22,7 +22,7 @@ from rasterio.errors import NotGeoreferencedWarning, RasterioError
 from rasterio.transform import Affine
 
 from firedevs import units
-from firedevs.errors import DataFileError
+from firedevs.errors import DataFileError, InvalidInputError
 from firedevs.fire import FUEL_MODELS
 from firedevs.gis._landscape import NO_FUEL, GeoReference, Landscape, LandscapeSource, SlopeUnits
 
@@ -134,9 +134,10 @@ def _check_same_grid(reference: _Layer, layer: _Layer) -> None:
 
 
 def _check_range(
-    layer: _Layer, low: float, high: float | None, what: str, *, high_inclusive: bool = False, allow: int | None = None
+    layer: _Layer, nodata: np.ndarray, low: float, high: float | None, what: str, *, high_inclusive: bool = False,
+    allow: int | None = None,
 ) -> None:
-    """Every value that is not nodata in [low, high) (or [low, high], or >= low when high is None), or `allow`."""
+    """Every value outside `nodata` in [low, high) (or [low, high], or >= low when high is None), or `allow`."""
     # In float64: compared in a float32 layer's own type, a bound like 90 would round with the values.
     values = layer.values
     bad = values < np.float64(low)
@@ -144,7 +145,7 @@ def _check_range(
         bad |= (values > np.float64(high)) if high_inclusive else (values >= np.float64(high))
     if allow is not None:
         bad &= values != allow
-    bad &= ~layer.nodata
+    bad &= ~nodata
     if np.any(bad):
         found = values[bad]
         raise DataFileError(f"{_where(layer.path, layer.name)}: {_count_and_first(bad, layer.transform)} outside "
@@ -152,17 +153,18 @@ def _check_range(
 
 
 def _fuel_codes(layer: _Layer, nodata: np.ndarray) -> np.ndarray:
-    """The fuel layer as integer codes, `NO_FUEL` where `nodata`; unknown codes are an error."""
+    """The fuel layer as integer codes, `NO_FUEL` where `nodata` (in any layer); unknown codes elsewhere
+    are an error."""
     where = _where(layer.path, layer.name)
     values = layer.values
     if values.dtype.kind == "f":
-        valid = values[~layer.nodata]
+        valid = values[~nodata]
         if not np.all(valid == np.round(valid)):
             raise DataFileError(f"{where}: fuel codes must be whole numbers, found fractional values")
-        values = np.where(layer.nodata, 0, values).astype(np.int32)
+        values = np.where(nodata, 0, values).astype(np.int32)
     elif values.dtype.kind not in "iu":
         raise DataFileError(f"{where}: fuel codes must be integers, got {values.dtype}")
-    unknown = ~np.isin(values, _KNOWN_FUEL_CODES) & ~layer.nodata
+    unknown = ~np.isin(values, _KNOWN_FUEL_CODES) & ~nodata
     if np.any(unknown):
         codes = np.unique(values[unknown])
         listed = ", ".join(str(code) for code in codes[:10]) + (", ..." if codes.size > 10 else "")
@@ -187,17 +189,18 @@ def _landscape(
     layers = [slope, aspect] + ([elevation] if elevation is not None else [])
     for layer in layers:
         _check_same_grid(fuel, layer)
-    if slope_units is SlopeUnits.DEGREES:
-        _check_range(slope, 0.0, _MAX_SLOPE_DEG, "[0, 90) degrees")
-    else:
-        _check_range(slope, 0.0, None, "slopes >= 0 percent")
-    _check_range(aspect, 0.0, _FULL_TURN_DEG, "[0, 360] degrees (or -1: flat)", high_inclusive=True,
-                 allow=_FLAT_ASPECT)  # fmt: skip
+    # A cell without data in one layer is nonflammable, so the values of its other layers are never used.
     nodata = fuel.nodata.copy()
     for layer in layers:
         nodata |= layer.nodata
+    if slope_units is SlopeUnits.DEGREES:
+        _check_range(slope, nodata, 0.0, _MAX_SLOPE_DEG, "[0, 90) degrees")
+    else:
+        _check_range(slope, nodata, 0.0, None, "slopes >= 0 percent")
+    _check_range(aspect, nodata, 0.0, _FULL_TURN_DEG, "[0, 360] degrees (or -1: flat)", high_inclusive=True,
+                 allow=_FLAT_ASPECT)  # fmt: skip
     fuel_codes = _fuel_codes(fuel, nodata)
-    # The slope and aspect of a cell without data are never used; 0 keeps every value in its domain.
+    # 0 keeps every slope and aspect in its domain, for code that computes over whole layers.
     for layer in (slope, aspect):
         layer.values[nodata] = 0
     return Landscape(
@@ -222,7 +225,7 @@ def read_geotiff_landscape(
     """A landscape from single-band GeoTIFF layers: fuel model codes, slope in `slope_units`, aspect
     (degrees clockwise from north, the direction the slope faces) and, optionally, elevation in metres."""
     if not isinstance(slope_units, SlopeUnits):
-        raise DataFileError(f"slope units: expected a SlopeUnits, got {slope_units!r}")
+        raise InvalidInputError(f"slope_units: expected a SlopeUnits, got {slope_units!r}")
     source = LandscapeSource(fuel=Path(fuel), slope=Path(slope), aspect=Path(aspect), slope_units=slope_units,
                              elevation=None if elevation is None else Path(elevation))  # fmt: skip
     layers = [_read_band(source.fuel, "fuel"), _read_band(source.slope, "slope"), _read_band(source.aspect, "aspect")]
