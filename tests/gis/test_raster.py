@@ -319,3 +319,62 @@ def test_only_gis_imports_rasterio() -> None:
             names += [node.module or ""] if isinstance(node, ast.ImportFrom) else []
             offenders += [f"{path.relative_to(package)}: {name}" for name in names if name.split(".")[0] == "rasterio"]
     assert offenders == []
+
+
+def _write_lcp(path: Path, bands: np.ndarray, **header: str) -> Path:
+    """An LCP file written by GDAL's own LCP driver from a 5-band int16 stack (elevation, slope, aspect,
+    fuel, canopy cover), with the header's units as given."""
+    import rasterio.shutil
+
+    stack = path.with_suffix(".stack.tif")
+    write_tif(stack, bands, crs=None, transform=Affine(30.0, 0.0, 1000.0, 0.0, -30.0, 5000.0))
+    rasterio.shutil.copy(stack, path, driver="LCP", LATITUDE=45, LINEAR_UNIT="METER", **header)
+    return path
+
+
+def _lcp_bands() -> np.ndarray:
+    bands = np.zeros((5, 2, 3), np.int16)
+    bands[0] = 1000  # elevation
+    bands[1] = [[0, 10, 20], [30, 40, 45]]  # slope
+    bands[2] = [[90, 0, 180], [270, 45, 360]]  # aspect
+    bands[3] = [[1, 2, 3], [-9999, 101, 99]]  # fuel
+    return bands
+
+
+def test_lcp_units_from_its_header(tmp_path: Path) -> None:
+    path = _write_lcp(tmp_path / "feet.lcp", _lcp_bands(), ELEVATION_UNIT="FEET", SLOPE_UNIT="DEGREES",
+                      ASPECT_UNIT="GRASS_DEGREES")  # fmt: skip
+    landscape = read_lcp(path)
+    assert landscape.slope_units is SlopeUnits.DEGREES
+    np.testing.assert_array_equal(landscape.slope, [[0, 10, 20], [0, 40, 45]])  # 0 where there is no fuel
+    # GRASS degrees turn counterclockwise from east: 90 is north (0), 0 and 360 east (90), 180 west (270).
+    np.testing.assert_array_equal(landscape.aspect_deg[0], [0, 90, 270])
+    assert landscape.aspect_deg[1, 0] == 0  # no fuel there: its aspect is set to 0
+    np.testing.assert_array_equal(landscape.aspect_deg[1, 1:], [45, 90])
+    # 1000 ft is 304.8 m; float32 keeps 7 digits.
+    np.testing.assert_allclose(landscape.elevation_m, 304.8, rtol=1e-7)
+    np.testing.assert_array_equal(landscape.fuel, [[1, 2, 3], [NO_FUEL, 101, 99]])
+    assert landscape.georef.crs_wkt is None and landscape.cell_size_m == 30.0
+
+
+def test_lcp_azimuth_degrees_in_metres(tmp_path: Path) -> None:
+    path = _write_lcp(tmp_path / "metres.lcp", _lcp_bands(), ELEVATION_UNIT="METERS", SLOPE_UNIT="PERCENT",
+                      ASPECT_UNIT="AZIMUTH_DEGREES")  # fmt: skip
+    landscape = read_lcp(path)
+    assert landscape.slope_units is SlopeUnits.PERCENT and landscape.elevation_m.dtype == np.int16
+    np.testing.assert_array_equal(landscape.aspect_deg, [[90, 0, 180], [0, 45, 360]])
+
+
+def test_lcp_aspect_in_grass_categories_is_refused(tmp_path: Path) -> None:
+    path = _write_lcp(tmp_path / "cat.lcp", _lcp_bands(), ASPECT_UNIT="GRASS_CATEGORIES")
+    with pytest.raises(DataFileError, match=f"LCP file '{path}': aspect in 'Grass categories' is not supported"):
+        read_lcp(path)
+
+
+def test_lcp_unknown_fuel_code(tmp_path: Path) -> None:
+    bands = _lcp_bands()
+    bands[3, 0, 2] = 77
+    path = _write_lcp(tmp_path / "bad.lcp", bands)
+    with pytest.raises(DataFileError, match=r"LCP fuel models layer '.*bad.lcp': 1 cell is \(first at row 0, col 2, "
+                                            r"x 1075, y 4985\) not a fuel model \(codes 77;"):  # fmt: skip
+        read_lcp(path)

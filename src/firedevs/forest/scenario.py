@@ -140,7 +140,8 @@ class Scenario:
         else:
             grid = _landscape_grid(self.landscape, self.grid, self.fuel_model, self.terrain)
         landscape = self.landscape
-        _set(self, "_landscape_key", landscape.source if landscape is not None and landscape.source else landscape)
+        key = landscape.source if landscape is not None and landscape.source is not None else landscape
+        _set(self, "_landscape_key", key)
         _set(self, "grid", grid)
         _set(self, "moisture", _moisture(self.moisture))
         _set(self, "weather", _weather(self.weather))
@@ -539,6 +540,10 @@ def scenario_from_dict(document: Mapping[str, Any], base_dir: str | os.PathLike[
     """A scenario from a parsed TOML document (a dict as tomllib returns it); a [landscape]'s relative
     paths are taken from `base_dir` (default: the working directory)."""
     _check_keys("scenario", document, _REQUIRED_TOP, _OPTIONAL_TOP)
+    # The small tables first: a typo in them is reported before a large landscape is read.
+    run = _table(document, "run")
+    spread = _table(document, "spread")
+    moisture = _moisture_from(_table(document, "moisture"))
     landscape = None
     if "landscape" in document:
         landscape = _landscape_from(document, Path.cwd() if base_dir is None else Path(base_dir))
@@ -547,8 +552,6 @@ def scenario_from_dict(document: Mapping[str, Any], base_dir: str | os.PathLike[
         if missing:
             _fail("scenario", f"missing key{'s' * (len(missing) > 1)} {', '.join(map(repr, missing))} (or a "
                               "[landscape] instead of [grid], [fuel] and [terrain])")  # fmt: skip
-    run = _table(document, "run")
-    spread = _table(document, "spread")
     cells = _table(document, "nonflammable").get("cells", [])
     if not isinstance(cells, list):
         _fail("[nonflammable] cells", f"must be an array of [row, col] pairs, got {_describe(cells)}")
@@ -569,7 +572,7 @@ def scenario_from_dict(document: Mapping[str, Any], base_dir: str | os.PathLike[
     return Scenario(
         name=document["name"],
         **uniform,
-        moisture=_moisture_from(_table(document, "moisture")),
+        moisture=moisture,
         weather=tuple(weather),
         ignitions=tuple(_ignition_from(number, entry, landscape)
                         for number, entry in enumerate(_array_of_tables(document, "ignition"), start=1)),  # fmt: skip

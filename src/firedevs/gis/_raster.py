@@ -270,8 +270,9 @@ def read_lcp(path: str | os.PathLike[str]) -> Landscape:
         aspect.values[...] = np.where(aspect.nodata, aspect.values, (90 - aspect.values.astype(np.int32)) % 360)
     elevation = layers["Elevation"]
     if elevation_unit == _LCP_ELEVATION_FEET:
-        elevation = _Layer(elevation.name, elevation.path, (elevation.values * units.M_PER_FT).astype(np.float32),
-                           elevation.nodata, elevation.transform, elevation.crs)  # fmt: skip
+        # In float32, not float64: no float64 copy of a whole layer.
+        metres = elevation.values.astype(np.float32) * np.float32(units.M_PER_FT)
+        elevation = _Layer(elevation.name, elevation.path, metres, elevation.nodata, elevation.transform, elevation.crs)
     return _landscape(layers["Fuel models"], layers["Slope"], aspect, elevation, slope_units, source)
 
 
