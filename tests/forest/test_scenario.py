@@ -11,7 +11,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from firedevs.errors import ScenarioError
-from firedevs.fire import FuelMoisture, SpreadOptions
+from firedevs.fire import FuelMoisture, HerbaceousTransfer, SpreadOptions, WindHeight, WindLimit
 from firedevs.forest.scenario import (
     BUILTIN_SCENARIOS,
     Form,
@@ -383,6 +383,8 @@ def scenarios(draw: st.DrawFn) -> Scenario:
     for gap in gaps:
         times.append(times[-1] + gap)
     report = sorted(set(draw(st.lists(st.floats(0.0, 1e7), max_size=4))))
+    height = draw(st.sampled_from(WindHeight))
+    factor = None if height is WindHeight.MIDFLAME else draw(st.none() | st.floats(1e-3, 1.0))
     return Scenario(
         name=draw(st.from_regex(r"[a-z0-9][a-z0-9._-]{0,10}", fullmatch=True)),
         grid=Grid(rows, cols, draw(st.floats(1e-3, 1e3))),
@@ -395,6 +397,10 @@ def scenarios(draw: st.DrawFn) -> Scenario:
         until_s=draw(st.none() | st.floats(1e7, 1e8)),
         report_times_s=tuple(report),
         length_to_breadth=draw(st.none() | st.floats(1.0, 10.0)),
+        wind_height=height,
+        wind_adjustment_factor=factor,
+        wind_limit=draw(st.sampled_from(WindLimit)),
+        herbaceous_transfer=draw(st.sampled_from(HerbaceousTransfer)),
     )
 
 
