@@ -454,3 +454,15 @@ def test_landscape_built_in_memory_is_written_beside_the_scenario(tmp_path: Path
     assert again.georef == in_memory.georef and again.slope_units is SlopeUnits.PERCENT
     assert "landscape" not in {path.name for path in paths}  # the returned list names the files of DIR itself
 
+
+
+def test_head_fire_by_blocks_of_rows(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Block by block (one row at a time here) gives the same rasters: catches a block's rows not shifted
+    back to the grid's (every block written over the first rows)."""
+    made = _landscape_result(tmp_path)
+    whole = outputs.head_fire_at_ignition(made)
+    monkeypatch.setattr(outputs, "_FIRE_CHUNK_CELLS", 1)
+    by_row = outputs.head_fire_at_ignition(made)
+    for expected, got in zip(whole, by_row, strict=True):
+        np.testing.assert_array_equal(got, expected)
+    assert np.count_nonzero(~np.isnan(whole[0][1:])) > 0  # rows past the first do burn

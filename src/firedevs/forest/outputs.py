@@ -57,8 +57,8 @@ _PALETTE = np.array([PHASE_COLOURS[phase] for phase in CellPhase], dtype=np.uint
 # Small grids are enlarged by an integer factor (each cell a square of pixels) to about this many pixels.
 MIN_MAP_PIXELS = 500
 _CSV_CHUNK_ROWS = 100_000
-# Burned cells per call of surface_fire_grid: its temporaries take some 1 kB per cell, so a fire of 10^8
-# cells is done in pieces of about 1 GB.
+# Cells per call of surface_fire_grid (at most, in blocks of whole rows): its temporaries peak at about
+# 730 bytes per cell (tracemalloc, 10^5 cells of four fuel models), so each block takes under 1 GB.
 _FIRE_CHUNK_CELLS = 1_000_000
 
 
@@ -196,9 +196,13 @@ def head_fire_at_ignition(result: FireResult) -> tuple[np.ndarray, np.ndarray]:
     wind_mps = np.array([entry.wind_speed_mps for entry in scenario.weather])
     wind_from_deg = np.array([entry.wind_from_deg for entry in scenario.weather])
     options = scenario.spread_options()
-    burned = np.flatnonzero(~np.isnan(result.arrival_time_s))
-    for start in range(0, burned.size, _FIRE_CHUNK_CELLS):
-        cells = np.unravel_index(burned[start : start + _FIRE_CHUNK_CELLS], shape)
+    # By blocks of rows, so that no index array spans the whole grid (8 bytes per burned cell).
+    rows_per_block = max(1, _FIRE_CHUNK_CELLS // shape[1])
+    for first_row in range(0, shape[0], rows_per_block):
+        block_rows, cols = np.nonzero(~np.isnan(result.arrival_time_s[first_row : first_row + rows_per_block]))
+        if block_rows.size == 0:
+            continue
+        cells = (block_rows + first_row, cols)
         fuel = np.asarray(landscape.fuel[cells])
         if np.any(fuel == NO_FUEL):
             raise FiredevsError(f"the run ignited {int(np.count_nonzero(fuel == NO_FUEL))} cells that have no fuel")
