@@ -378,3 +378,21 @@ def test_lcp_unknown_fuel_code(tmp_path: Path) -> None:
     with pytest.raises(DataFileError, match=r"LCP fuel models layer '.*bad.lcp': 1 cell is \(first at row 0, col 2, "
                                             r"x 1075, y 4985\) not a fuel model \(codes 77;"):  # fmt: skip
         read_lcp(path)
+
+
+def test_cell_size_in_the_crs_unit(tmp_path: Path) -> None:
+    # EPSG:2263 (New York Long Island, US survey feet): cells of 30 ft are 30 x 1200/3937 m.
+    landscape = read(write_layers(tmp_path, FUEL, crs=CRS.from_epsg(2263)))
+    assert landscape.cell_size_m == pytest.approx(30.0 * 1200.0 / 3937.0, rel=1e-12)
+    assert landscape.georef.transform[0] == CELL_M  # the map keeps its own units
+
+
+def test_geographic_crs_is_refused(tmp_path: Path) -> None:
+    degrees = Affine(0.00025, 0.0, -105.0, 0.0, -0.00025, 40.0)
+    with pytest.raises(DataFileError, match="fuel layer .*CRS EPSG:4326 is not projected"):
+        read(write_layers(tmp_path, FUEL, crs=CRS.from_epsg(4326), transform=degrees))
+
+
+def test_no_crs_means_metres(tmp_path: Path) -> None:
+    landscape = read(write_layers(tmp_path, FUEL, crs=None))
+    assert landscape.cell_size_m == CELL_M and landscape.georef.crs_wkt is None

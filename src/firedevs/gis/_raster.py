@@ -176,6 +176,19 @@ def _fuel_codes(layer: _Layer, nodata: np.ndarray) -> np.ndarray:
     return fuel
 
 
+def _cell_size_m(layer: _Layer) -> float:
+    """The side of a cell in metres: the transform's pixel width in the CRS's linear unit (metres when the
+    file has no CRS).  A geographic CRS has cells in degrees, of no fixed size in metres: refused."""
+    crs = layer.crs
+    if crs is None:
+        return float(layer.transform.a)
+    if not crs.is_projected:
+        raise DataFileError(f"{_where(layer.path, layer.name)}: CRS {crs.to_string()} is not projected (its cells "
+                            "are in degrees); reproject the layers to a projected CRS, e.g. with gdalwarp")  # fmt: skip
+    _, metres_per_unit = crs.linear_units_factor
+    return float(layer.transform.a) * metres_per_unit
+
+
 def _georef(layer: _Layer) -> GeoReference:
     return GeoReference(tuple(float(v) for v in tuple(layer.transform)[:6]),
                         None if layer.crs is None else layer.crs.to_wkt())  # fmt: skip
@@ -208,7 +221,7 @@ def _landscape(
         slope=slope.values,
         aspect_deg=aspect.values,
         slope_units=slope_units,
-        cell_size_m=float(fuel.transform.a),
+        cell_size_m=_cell_size_m(fuel),
         elevation_m=None if elevation is None else elevation.values,
         georef=_georef(fuel),
         source=source,
