@@ -430,6 +430,7 @@ def test_landscape_head_fire_is_each_cells_own(tmp_path: Path) -> None:
         slope_deg = math.degrees(math.atan(landscape.slope[row, col] / 100.0))
         fire = surface_fire(int(landscape.fuel[row, col]), made.scenario.moisture, weather.wind_speed_mps,
                             weather.wind_from_deg, slope_deg, float(landscape.aspect_deg[row, col]))  # fmt: skip
+        # float32 rasters keep 7 significant digits: 1e-6 relative.
         assert rate[row, col] == pytest.approx(fire.ros_max_mps, rel=1e-6), (row, col)
         assert intensity[row, col] == pytest.approx(fire.fireline_intensity_kw_m, rel=1e-6), (row, col)
 

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 import rasterio
 from rasterio.crs import CRS
+from rasterio.errors import NotGeoreferencedWarning
 from rasterio.transform import Affine
 
 from firedevs.errors import DataFileError
@@ -82,7 +83,7 @@ def test_whole_float_fuel_codes_are_read(tmp_path: Path) -> None:
 def test_percent_slopes_may_exceed_100(tmp_path: Path) -> None:
     slope = np.array([[0, 50, 100], [150, 200, 7]], dtype=np.int16)
     landscape = read(write_layers(tmp_path, FUEL, slope), SlopeUnits.PERCENT)
-    # 100 % is 45 degrees; 200 % is atan(2).
+    # 100 % is 45 degrees; 200 % is atan(2).  1e-12: only float64 rounding of tan and atan between them.
     np.testing.assert_allclose(landscape.slope_deg_at((np.array([0, 1]), np.array([2, 1]))),
                                [45.0, math.degrees(math.atan(2.0))], rtol=1e-12)  # fmt: skip
 
@@ -138,8 +139,10 @@ def test_grids_other_than_north_up_square_are_refused(tmp_path: Path, transform:
 
 
 def test_raster_without_georeference_is_refused(tmp_path: Path) -> None:
+    with pytest.warns(NotGeoreferencedWarning):  # rasterio's, on writing such a file
+        layers = write_layers(tmp_path, FUEL, transform=Affine.identity(), crs=None)
     with pytest.raises(DataFileError, match="fuel layer .*no georeference"):
-        read(write_layers(tmp_path, FUEL, transform=Affine.identity(), crs=None))
+        read(layers)
 
 
 @pytest.mark.parametrize(
