@@ -331,7 +331,7 @@ def _write_lcp(path: Path, bands: np.ndarray, **header: str) -> Path:
 
     stack = path.with_suffix(".stack.tif")
     write_tif(stack, bands, crs=None, transform=Affine(30.0, 0.0, 1000.0, 0.0, -30.0, 5000.0))
-    rasterio.shutil.copy(stack, path, driver="LCP", LATITUDE=45, LINEAR_UNIT="METER", **header)
+    rasterio.shutil.copy(stack, path, driver="LCP", **{"LATITUDE": 45, "LINEAR_UNIT": "METER", **header})
     return path
 
 
@@ -399,3 +399,11 @@ def test_geographic_crs_is_refused(tmp_path: Path) -> None:
 def test_no_crs_means_metres(tmp_path: Path) -> None:
     landscape = read(write_layers(tmp_path, FUEL, crs=None))
     assert landscape.cell_size_m == CELL_M and landscape.georef.crs_wkt is None
+
+
+def test_lcp_in_feet_without_a_crs(tmp_path: Path) -> None:
+    # No .prj: the header's LINEAR_UNIT gives the unit of the 30-unit cells, here feet (0.3048 m).
+    path = _write_lcp(tmp_path / "feet-grid.lcp", _lcp_bands(), LINEAR_UNIT="FOOT")
+    landscape = read_lcp(path)
+    assert landscape.georef.crs_wkt is None
+    assert landscape.cell_size_m == pytest.approx(30.0 * 0.3048, rel=1e-15)  # one multiplication's rounding

@@ -42,6 +42,8 @@ _LCP_ELEVATION_METRES = "0"
 _LCP_ELEVATION_FEET = "1"
 _LCP_ASPECT_GRASS_DEGREES = "1"  # counterclockwise from east
 _LCP_ASPECT_AZIMUTH = "2"  # clockwise from north
+# The header's unit of the grid's coordinates, used when no .prj gives a CRS.
+_LCP_LINEAR_UNITS = {"Meters": 1.0, "Feet": units.M_PER_FT}
 _KNOWN_FUEL_CODES = np.array(sorted(FUEL_MODELS), dtype=np.int64)
 
 
@@ -176,12 +178,12 @@ def _fuel_codes(layer: _Layer, nodata: np.ndarray) -> np.ndarray:
     return fuel
 
 
-def _cell_size_m(layer: _Layer) -> float:
-    """The side of a cell in metres: the transform's pixel width in the CRS's linear unit (metres when the
-    file has no CRS).  A geographic CRS has cells in degrees, of no fixed size in metres: refused."""
+def _cell_size_m(layer: _Layer, metres_per_unit_without_crs: float = 1.0) -> float:
+    """The side of a cell in metres: the transform's pixel width in the CRS's linear unit (without a CRS,
+    in units of `metres_per_unit_without_crs`).  A geographic CRS has cells in degrees: refused."""
     crs = layer.crs
     if crs is None:
-        return float(layer.transform.a)
+        return float(layer.transform.a) * metres_per_unit_without_crs
     if not crs.is_projected:
         raise DataFileError(f"{_where(layer.path, layer.name)}: CRS {crs.to_string()} is not projected (its cells "
                             "are in degrees); reproject the layers to a projected CRS, e.g. with gdalwarp")  # fmt: skip
@@ -196,7 +198,7 @@ def _georef(layer: _Layer) -> GeoReference:
 
 def _landscape(
     fuel: _Layer, slope: _Layer, aspect: _Layer, elevation: _Layer | None, slope_units: SlopeUnits,
-    source: LandscapeSource,
+    source: LandscapeSource, metres_per_unit_without_crs: float = 1.0,
 ) -> Landscape:
     """Check the layers against each other and their domains; the landscape they make."""
     layers = [slope, aspect] + ([elevation] if elevation is not None else [])
@@ -221,7 +223,7 @@ def _landscape(
         slope=slope.values,
         aspect_deg=aspect.values,
         slope_units=slope_units,
-        cell_size_m=_cell_size_m(fuel),
+        cell_size_m=_cell_size_m(fuel, metres_per_unit_without_crs),
         elevation_m=None if elevation is None else elevation.values,
         georef=_georef(fuel),
         source=source,
@@ -256,7 +258,7 @@ def read_lcp(path: str | os.PathLike[str]) -> Landscape:
         raise DataFileError(f"{where}: no such file")
     try:
         with rasterio.open(path) as dataset:
-            driver, descriptions = dataset.driver, dataset.descriptions
+            driver, descriptions, linear_unit = dataset.driver, dataset.descriptions, dataset.tags().get("LINEAR_UNIT")
             tags = {name: dataset.tags(index + 1) for index, name in enumerate(descriptions)}
     except RasterioError as error:
         raise DataFileError(f"{where}: cannot read it as a landscape: {error}") from None
@@ -275,6 +277,9 @@ def read_lcp(path: str | os.PathLike[str]) -> Landscape:
     if elevation_unit not in (_LCP_ELEVATION_METRES, _LCP_ELEVATION_FEET):
         raise DataFileError(f"{where}: elevation unit {elevation_unit!r} is neither metres (0) nor feet (1)")
     layers = {name: _read_band(path, f"LCP {name.lower()}", band[name]) for name in _LCP_BANDS}
+    if layers["Fuel models"].crs is None and linear_unit not in _LCP_LINEAR_UNITS:
+        raise DataFileError(f"{where}: no CRS (no .prj beside it) and a header LINEAR_UNIT {linear_unit!r} that is "
+                            f"none of {', '.join(_LCP_LINEAR_UNITS)}, so its cell size is unknown")  # fmt: skip
     for layer in layers.values():
         np.logical_or(layer.nodata, layer.values == _LCP_NODATA, out=layer.nodata)
     aspect = layers["Aspect"]
@@ -286,7 +291,8 @@ def read_lcp(path: str | os.PathLike[str]) -> Landscape:
         # In float32, not float64: no float64 copy of a whole layer.
         metres = elevation.values.astype(np.float32) * np.float32(units.M_PER_FT)
         elevation = _Layer(elevation.name, elevation.path, metres, elevation.nodata, elevation.transform, elevation.crs)
-    return _landscape(layers["Fuel models"], layers["Slope"], aspect, elevation, slope_units, source)
+    metres_per_unit = _LCP_LINEAR_UNITS.get(linear_unit, 1.0)
+    return _landscape(layers["Fuel models"], layers["Slope"], aspect, elevation, slope_units, source, metres_per_unit)
 
 
 def _lcp_unit(where: str, tags: Mapping[str, str], key: str, known: Mapping[str, SlopeUnits]) -> SlopeUnits:
