@@ -26,6 +26,8 @@ from firedevs.devs._simulator import (
     TraceRecorder,
 )
 from firedevs.devs.closure import ClosedModel, ClosureState, close
+from firedevs.devs.dot import to_dot
+from firedevs.devs.trace_files import FileFormat, OutputWriter, PathFilter, TraceWriter, to_json_value
 
 __all__ = [
     "INFINITY",
@@ -36,12 +38,15 @@ __all__ = [
     "Coupling",
     "CouplingKind",
     "Direction",
+    "FileFormat",
     "InPort",
     "Inputs",
     "Model",
     "OutPort",
     "OutputEvent",
+    "OutputWriter",
     "Outputs",
+    "PathFilter",
     "Port",
     "Semantics",
     "SimulationStats",
@@ -49,7 +54,10 @@ __all__ = [
     "TraceKind",
     "TraceRecord",
     "TraceRecorder",
+    "TraceWriter",
     "close",
     "iter_atomics",
     "time_until",
+    "to_dot",
+    "to_json_value",
 ]
