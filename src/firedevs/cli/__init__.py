@@ -14,6 +14,7 @@ from firedevs.errors import FiredevsError
 # Each module defines `register(subparsers)`; its parsers set `func(args) -> int`.
 _COMMAND_MODULES = (
     "firedevs.cli.bench",
+    "firedevs.cli.devs_commands",
     "firedevs.cli.fire_commands",
     "firedevs.cli.forest_commands",
 )

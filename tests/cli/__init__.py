@@ -1,0 +1,1 @@
+"""Tests of the command line modules that have no package of their own to sit under."""

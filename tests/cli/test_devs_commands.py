@@ -1,0 +1,146 @@
+"""`firedevs devs dot` and `firedevs devs trace` through the dispatcher, on models named MODULE:FACTORY."""
+
+from __future__ import annotations
+
+import json
+import math
+import textwrap
+from pathlib import Path
+
+import pytest
+
+from firedevs.cli import main
+from firedevs.devs import to_dot
+from tests.devs.test_dot import _nested
+from tests.devs.test_trace_files import PIPELINE_TRACE
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+
+
+def test_dot_of_a_factory_in_an_importable_module(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["devs", "dot", "tests.devs.test_dot:_nested"]) == 0
+    assert capsys.readouterr().out == to_dot(_nested())
+
+
+def test_dot_of_a_factory_in_a_python_file_to_a_file(tmp_path: Path) -> None:
+    out = tmp_path / "efp.dot"
+    assert main(["devs", "dot", f"{EXAMPLES / 'gpt.py'}:build", "--out", str(out)]) == 0
+    # The structure printed by the tools example, checked by hand when committed.
+    golden = (EXAMPLES / "gpt_tools.out").read_text(encoding="utf-8")
+    assert out.read_text(encoding="utf-8") == golden[golden.index("digraph {") :]
+
+
+def test_a_file_with_dataclasses_imports_and_a_dotted_factory_resolves(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    # dataclasses look their module up in sys.modules: a file run without registering it fails here.
+    (tmp_path / "models.py").write_text(
+        textwrap.dedent(
+            """
+            from __future__ import annotations
+            import dataclasses
+            from typing import ClassVar
+            from tests.devs.models import Generator
+
+            @dataclasses.dataclass(frozen=True)
+            class Settings:
+                count: ClassVar[int] = 2
+                period: float = 0.5
+
+            class Factories:
+                @staticmethod
+                def build():
+                    return Generator("gen", period=Settings().period, count=Settings.count)
+            """
+        ),
+        encoding="utf-8",
+    )
+    assert main(["devs", "trace", f"{tmp_path / 'models.py'}:Factories.build", "--until", "10"]) == 0
+    lines = [json.loads(line) for line in capsys.readouterr().out.splitlines()]
+    # By hand: outputs 0 at 0.5 and 1 at 1.0, then passive.
+    assert [(r["time"], r["kind"], r["detail"]) for r in lines] == [
+        (0.5, "output", ["out", [0]]),
+        (0.5, "internal", [1, 0.5]),
+        (1.0, "output", ["out", [1]]),
+        (1.0, "internal", [2, 0.5]),
+    ]
+
+
+def test_trace_with_filters_and_outputs_to_files(tmp_path: Path) -> None:
+    trace, outputs = tmp_path / "trace.jsonl", tmp_path / "outputs.csv"
+    arguments = ["devs", "trace", "tests.devs.test_trace_files:_pipeline", "--until", "2", "--kind", "output",
+                 "--kind", "external", "--model", "*.rec", "--out", str(trace)]
+    assert main(arguments) == 0
+    written = [json.loads(line) for line in trace.read_text(encoding="utf-8").splitlines()]
+    assert written == [
+        r for r in PIPELINE_TRACE if r["time"] <= 2 and r["kind"] in ("output", "external") and r["model"] == "top.sub.rec"
+    ]
+    assert main([*arguments[:-2], "--format", "csv", "--out", str(trace), "--outputs", str(outputs)]) == 0
+    assert trace.read_text(encoding="utf-8").splitlines()[0] == "time,step,kind,model,detail"
+    assert outputs.read_text(encoding="utf-8") == "time,port,value\n1.5,out,0\n"  # 2.5 is past --until
+
+
+def test_a_failing_simulation_exits_2_and_keeps_the_trace_up_to_the_failure(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    (tmp_path / "broken.py").write_text(
+        textwrap.dedent(
+            """
+            from firedevs.devs import Atomic
+
+            class Countdown(Atomic):
+                def ta(self, s):
+                    return 1.0 if s > 0 else -1.0  # a negative time advance once it reaches 0
+                def delta_int(self, s):
+                    return s - 1
+
+            def build():
+                return Countdown("countdown", 2)
+            """
+        ),
+        encoding="utf-8",
+    )
+    trace = tmp_path / "trace.jsonl"
+    assert main(["devs", "trace", f"{tmp_path / 'broken.py'}:build", "--until", "5", "--out", str(trace)]) == 2
+    assert "ta returned -1.0" in capsys.readouterr().err
+    assert [json.loads(line)["detail"] for line in trace.read_text(encoding="utf-8").splitlines()] == [1, 0]
+
+
+@pytest.mark.parametrize(
+    ("target", "message"),
+    [
+        ("examples/gpt.py", "expected MODULE:FACTORY"),
+        (":build", "expected MODULE:FACTORY"),
+        ("no_such_module_xyz:build", "no module named 'no_such_module_xyz'"),
+        ("tests.devs.no_such_module:build", "no module named 'tests.devs.no_such_module'"),
+        ("no/such/file.py:build", "no Python file 'no/such/file.py'"),
+        ("tests.devs.test_dot:no_such_factory", "has no 'no_such_factory'"),
+        ("tests.devs.test_dot:PIPELINE", "has no 'PIPELINE'"),
+        ("tests.devs.test_dot:ParsedDot.__doc__", "is not callable"),
+        ("tests.devs.models:Generator", "cannot be called without arguments"),
+        ("tests.devs.test_dot:ParsedDot", "returned ParsedDot("),
+    ],
+)
+def test_bad_targets_exit_2_with_a_clear_message(target: str, message: str, capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["devs", "dot", target]) == 2
+    captured = capsys.readouterr()
+    assert message in captured.err and captured.out == ""
+
+
+def test_a_failing_import_inside_the_users_module_is_not_passed_off_as_a_missing_module(tmp_path: Path) -> None:
+    (tmp_path / "needs.py").write_text("import no_such_dependency_xyz\n", encoding="utf-8")
+    with pytest.raises(ModuleNotFoundError, match="no_such_dependency_xyz"):
+        main(["devs", "dot", f"{tmp_path / 'needs.py'}:build"])
+
+
+def test_bad_options_exit_2(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    target = "tests.devs.test_trace_files:_pipeline"
+    with pytest.raises(SystemExit) as exit_info:
+        main(["devs", "trace", target, "--until", "1", "--kind", "outputs"])
+    assert exit_info.value.code == 2
+    with pytest.raises(SystemExit) as exit_info:
+        main(["devs", "trace", target])  # --until is required: a model may never go passive
+    assert exit_info.value.code == 2
+    capsys.readouterr()
+    assert main(["devs", "trace", target, "--until", str(math.nan)]) == 2
+    assert "--until must be a time" in capsys.readouterr().err
+    assert main(["devs", "dot", target, "--out", str(tmp_path / "no" / "such" / "dir.dot")]) == 2
+    assert "cannot write" in capsys.readouterr().err
