@@ -23,7 +23,7 @@ from collections.abc import Mapping
 from firedevs.devs import INFINITY, Atomic, Coupled, InPort, Inputs, Outputs, OutPort, Simulator, close
 
 #: Times between two jobs, seconds, taken in turn (dyadic, so that their sums are exact).
-INTERARRIVAL_TIMES_S = (1.0, 0.5, 2.0, 0.25, 1.5)
+INTERARRIVAL_TIMES_S = (1.0, 1.0, 0.5, 2.0, 0.25, 1.5)
 SERVICE_TIME_S = 1.0
 OBSERVATION_TIME_S = 20.0
 
@@ -177,7 +177,7 @@ def main() -> None:
     for event in hierarchy.outputs:
         print(f"  t = {event.time:6.2f}  {event.port:<7} {event.value}")
 
-    # A fresh model: the first run has moved its components on to the end.
+    # Closed from a model built afresh, so that it starts from the initial states too.
     closed = Simulator(close(build()))
     closed.run()
     print(f"closed model, one atomic: {len(closed.outputs)} outputs, identical: {closed.outputs == hierarchy.outputs}")
