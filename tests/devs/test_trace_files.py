@@ -12,6 +12,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from firedevs.devs import (
     Coupled,
@@ -286,3 +288,35 @@ def test_path_filter_alone() -> None:
         "x",
         "x.y",
     ]
+
+
+def test_a_container_inside_itself_is_written_as_its_repr() -> None:
+    loop: list = [1]
+    loop.append(loop)
+    shared = [2]
+    # The cycle is cut where it closes; a list that appears twice without a cycle is written twice.
+    assert to_json_value({"loop": loop, "twice": [shared, shared]}) == {"loop": [1, "[1, [...]]"], "twice": [[2], [2]]}
+
+
+_JSON_NATIVE = st.recursive(
+    st.none() | st.booleans() | st.integers() | st.floats(allow_nan=False, allow_infinity=False) | st.text(max_size=5),
+    lambda children: st.lists(children, max_size=4) | st.dictionaries(st.text(max_size=5), children, max_size=4),
+    max_leaves=20,
+)
+
+
+@given(_JSON_NATIVE)
+def test_what_json_holds_already_is_written_unchanged(value: object) -> None:
+    """Catches a conversion that turns ints into floats, drops keys or reorders items."""
+    assert to_json_value(value) == value
+    assert json.loads(json.dumps(to_json_value(value), allow_nan=False)) == value
+
+
+_NAME = st.sampled_from(["a", "b", "ab", "a_1"])
+
+
+@given(st.lists(_NAME, min_size=1, max_size=4), st.lists(_NAME, min_size=1, max_size=4))
+def test_a_pattern_without_wildcards_keeps_a_model_and_its_descendants_only(pattern: list[str], path: list[str]) -> None:
+    """Against the definition, by parts of the path: the pattern's parts begin the path's parts."""
+    keep = PathFilter(".".join(pattern))
+    assert keep(".".join(path)) == (path[: len(pattern)] == pattern)

@@ -46,15 +46,28 @@ class FileFormat(enum.Enum):
 
 def to_json_value(value: Any) -> Any:
     """``value`` as something ``json.dumps`` writes as standard JSON (see the module documentation)."""
+    return _converted(value, set())
+
+
+def _converted(value: Any, open_containers: set[int]) -> Any:
     kind = type(value)
     if kind is str or kind is bool or kind is int or value is None:
         return value
     if isinstance(value, float):
         return float(value) if math.isfinite(value) else repr(float(value))
-    if kind is list or kind is tuple:
-        return [to_json_value(item) for item in value]
-    if kind is dict:
-        return {key if type(key) is str else repr(key): to_json_value(item) for key, item in value.items()}
+    if kind is list or kind is tuple or kind is dict:
+        if id(value) in open_containers:
+            return repr(value)  # a container inside itself: Python's repr shows the cycle as [...]
+        open_containers.add(id(value))
+        try:
+            if kind is dict:
+                return {
+                    key if type(key) is str else repr(key): _converted(item, open_containers)
+                    for key, item in value.items()
+                }
+            return [_converted(item, open_containers) for item in value]
+        finally:
+            open_containers.discard(id(value))
     return repr(value)
 
 
