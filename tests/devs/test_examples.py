@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import importlib.util
 import re
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -98,3 +99,13 @@ def test_the_queue_agrees_with_lindleys_recursion() -> None:
         # Every time is a multiple of 1/4, so the sum of turnarounds is exact in any order.
         mean_turnaround_s=sum(within) / len(within),
     )
+
+
+@pytest.mark.skipif(shutil.which("dot") is None, reason="Graphviz's dot is not installed (apt-get install graphviz)")
+def test_graphviz_renders_the_examples_structure() -> None:
+    golden = (EXAMPLES / "gpt_tools.out").read_text(encoding="utf-8")
+    text = golden[golden.index("digraph {") :]
+    result = subprocess.run(["dot", "-Tsvg"], input=text, capture_output=True, text=True, check=False)
+    assert result.returncode == 0 and result.stderr == "", result.stderr
+    # 6 nodes (3 atomic models, the port nodes ef/in, ef/out, efp/out) and 9 edges, one per coupling.
+    assert result.stdout.count('class="node"') == 6 and result.stdout.count('class="edge"') == 9

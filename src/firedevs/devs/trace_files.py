@@ -82,21 +82,27 @@ class PathFilter:
     __slots__ = ("patterns", "_regex")
 
     def __init__(self, patterns: str | Iterable[str]) -> None:
-        if isinstance(patterns, str):
-            patterns = [patterns]
-        patterns = tuple(patterns)
-        if not patterns or not all(isinstance(pattern, str) and pattern for pattern in patterns):
-            raise InvalidInputError(f"model path patterns must be non-empty strings, got {patterns!r}")
-        self.patterns = patterns
-        # One compiled alternation, so that a record costs one regex match however many patterns.
-        alternatives = [fnmatch.translate(p) for pattern in patterns for p in (pattern, pattern + ".*")]
-        self._regex = re.compile("|".join(f"(?:{alternative})" for alternative in alternatives))
+        self.patterns = _patterns(patterns, "model path")
+        self._regex = _globs_regex([p for pattern in self.patterns for p in (pattern, pattern + ".*")])
 
     def __call__(self, path: str) -> bool:
         return self._regex.match(path) is not None
 
 
-def _kinds(kinds: Iterable[TraceKind] | None) -> frozenset[TraceKind] | None:
+def _patterns(patterns: str | Iterable[str], what: str) -> tuple[str, ...]:
+    """``patterns`` (one string, or several) as a tuple, checked."""
+    chosen = (patterns,) if isinstance(patterns, str) else tuple(patterns)
+    if not chosen or not all(isinstance(pattern, str) and pattern for pattern in chosen):
+        raise InvalidInputError(f"{what} patterns must be non-empty strings, got {patterns!r}")
+    return chosen
+
+
+def _globs_regex(globs: list[str]) -> re.Pattern[str]:
+    """One compiled alternation of the globs, so that a name costs one match however many globs."""
+    return re.compile("|".join(f"(?:{fnmatch.translate(glob)})" for glob in globs))
+
+
+def _kinds(kinds: TraceKind | Iterable[TraceKind] | None) -> frozenset[TraceKind] | None:
     if kinds is None:
         return None
     if isinstance(kinds, TraceKind):
@@ -121,7 +127,7 @@ class _RecordFile:
             raise InvalidInputError(f"file format must be a FileFormat member, got {file_format!r}")
         self.file_format = file_format
         if isinstance(destination, (str, os.PathLike)):
-            self._stream: IO[str] = open(destination, "w", encoding="utf-8", newline="")  # noqa: SIM115
+            self._stream: IO[str] = open(destination, "w", encoding="utf-8", newline="")
             self._owns_stream = True
         elif hasattr(destination, "write"):
             self._stream = destination
@@ -202,7 +208,7 @@ class TraceWriter(_RecordFile):
         *,
         file_format: FileFormat = FileFormat.JSONL,
         models: str | Iterable[str] | None = None,
-        kinds: Iterable[TraceKind] | None = None,
+        kinds: TraceKind | Iterable[TraceKind] | None = None,
     ) -> None:
         # Checked before the file is opened, so that bad filters leave no empty file behind.
         self.path_filter = None if models is None else PathFilter(models)
@@ -238,18 +244,8 @@ class OutputWriter(_RecordFile):
         file_format: FileFormat = FileFormat.JSONL,
         ports: str | Iterable[str] | None = None,
     ) -> None:
-        if isinstance(ports, str):
-            ports = [ports]
-        if ports is not None:
-            ports = tuple(ports)
-            if not ports or not all(isinstance(port, str) and port for port in ports):
-                raise InvalidInputError(f"port name patterns must be non-empty strings, got {ports!r}")
-            self._port_regex: re.Pattern[str] | None = re.compile(
-                "|".join(f"(?:{fnmatch.translate(port)})" for port in ports)
-            )
-        else:
-            self._port_regex = None
-        self.ports = ports
+        self.ports = None if ports is None else _patterns(ports, "port name")
+        self._port_regex = None if self.ports is None else _globs_regex(list(self.ports))
         super().__init__(destination, file_format)
         self.skipped = 0
 
