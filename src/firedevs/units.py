@@ -70,3 +70,17 @@ def slope_percent_to_degrees(percent: ArrayLike) -> NDArray[np.float64]:
 # The surveyor's (Gunter's) chain of 66 ft: FlamMap and FARSITE give spread rates in chains per hour.
 M_PER_CHAIN = 66.0 * M_PER_FT
 MPS_PER_CHAIN_H = M_PER_CHAIN / S_PER_H
+
+# --- FARSITE inputs (gis.farsite) ---
+# The inch, exactly 0.0254 m (NIST SP 811, B.8): English RAWS precipitation is in inches.
+M_PER_INCH = 0.0254
+# The millimetre: Metric RAWS precipitation is in millimetres.
+M_PER_MM = 0.001
+# Fahrenheit degrees per Celsius degree, and the offset of 32 degF at 0 degC (NIST SP 811, B.9).
+FAHRENHEIT_PER_CELSIUS = 1.8
+FAHRENHEIT_AT_ZERO_CELSIUS = 32.0
+
+
+def fahrenheit_to_celsius(fahrenheit: ArrayLike) -> NDArray[np.float64]:
+    """A temperature in degrees Fahrenheit to degrees Celsius."""
+    return (np.asarray(fahrenheit, dtype=float) - FAHRENHEIT_AT_ZERO_CELSIUS) / FAHRENHEIT_PER_CELSIUS
