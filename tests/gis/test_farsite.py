@@ -16,7 +16,7 @@ import pytest
 from firedevs import units
 from firedevs.errors import DataFileError
 from firedevs.fire import WindHeight
-from firedevs.gis.farsite import FarsiteFeature, RawsUnits, read_farsite_input, read_raws
+from firedevs.gis.farsite import FarsiteFeature, FarsiteProject, RawsUnits, read_farsite_input, read_raws
 
 REPO = Path(__file__).resolve().parents[2]
 DATA = Path(os.environ.get("FIREDEVS_SHARED_DATA", REPO.parent / "shared" / "data"))
@@ -44,7 +44,9 @@ def _input(body: str, *, raws: str | None = "RAWS_FILE: weather.raws\n") -> str:
     return head + (raws or "") + body
 
 
-def _project(tmp_path: Path, body: str = "", *, raws_text: str = RAWS_7H, raws: str | None = "RAWS_FILE: weather.raws\n"):
+def _project(
+    tmp_path: Path, body: str = "", *, raws_text: str = RAWS_7H, raws: str | None = "RAWS_FILE: weather.raws\n"
+) -> FarsiteProject:
     (tmp_path / "weather.raws").write_text(raws_text)
     path = tmp_path / "project.input"
     path.write_text(_input(body, raws=raws))

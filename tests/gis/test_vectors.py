@@ -110,7 +110,8 @@ def test_another_crs_is_reprojected(tmp_path: Path) -> None:
     to_lonlat = pyproj.Transformer.from_crs(5070, 4326, always_xy=True)
     wanted = [(3, 4), (17, 25), (0, 29)]
     points = [shapely.Point(to_lonlat.transform(*_map(c + 0.5, r + 0.5))) for r, c in wanted]
-    cells = ignition_cells(_write(tmp_path / "ll.geojson", points, crs="EPSG:4326"), rows=ROWS, cols=COLS, georef=GEOREF)
+    path = _write(tmp_path / "ll.geojson", points, crs="EPSG:4326")
+    cells = ignition_cells(path, rows=ROWS, cols=COLS, georef=GEOREF)
     assert _cells(cells) == set(wanted)
 
 
@@ -154,7 +155,8 @@ def test_farsite_flatland_ignition_polygon() -> None:
     shapefile = FLATLAND / "inputs" / "flatland_centerIgnit.shp"
     touched = _cells(ignition_cells(shapefile, rows=rows, cols=cols, georef=georef, polygon_cells=PolygonCells.TOUCHED))
     centres = _cells(ignition_cells(shapefile, rows=rows, cols=cols, georef=georef))
-    arrival = FLATLAND / "outputs" / "flatland_centerIgnit_3mph0deg7hr_RAWS" / "flatland_centerIgnit_3mph0deg7hr_RAWS_ArrivalTime.asc"
+    run = "flatland_centerIgnit_3mph0deg7hr_RAWS"
+    arrival = FLATLAND / "outputs" / run / f"{run}_ArrivalTime.asc"
     with rasterio.open(arrival) as grid:
         assert tuple(grid.transform)[:6] == georef.transform  # FARSITE's output is on the LCP's grid
         at_start = _cells(np.argwhere(grid.read(1) == 0))
@@ -171,7 +173,6 @@ NEIGHBOURHOODS = {
     24: [(dr, dc) for dr in range(-2, 3) for dc in range(-2, 3) if (dr, dc) != (0, 0)],
 }
 BARRIER_ROWS = BARRIER_COLS = 40
-BARRIER_GEOREF = GeoReference((CELL, 0.0, X0, 0.0, -CELL, Y0), GEOREF.crs_wkt)
 # Lines across the whole grid, in grid space (col, row): the exact diagonal through the grid's vertices, other
 # slopes, a line a hair off the vertices, and two drawn by a seeded random generator.
 _RANDOM = np.random.default_rng(20261215).uniform(0.0, BARRIER_COLS, size=(2, 2))
@@ -189,7 +190,8 @@ BARRIER_LINES = {
 def _barrier(tmp_path: Path, line: tuple) -> tuple[np.ndarray, object]:
     grid_line = shapely.LineString(line)
     map_line = shapely.LineString([_map(*p) for p in line])
-    mask = barrier_mask(_write(tmp_path / "barrier.shp", [map_line]), rows=BARRIER_ROWS, cols=BARRIER_COLS, georef=BARRIER_GEOREF)
+    path = _write(tmp_path / "barrier.shp", [map_line])
+    mask = barrier_mask(path, rows=BARRIER_ROWS, cols=BARRIER_COLS, georef=GEOREF)
     return mask, grid_line
 
 
@@ -253,7 +255,7 @@ def test_the_barrier_tests_can_fail(tmp_path: Path) -> None:
     that looks only at a move's ends, which jumps a one-cell barrier with a knight's move."""
     line = BARRIER_LINES["diagonal off vertices"]
     mask, grid_line = _barrier(tmp_path, line)
-    transform = rasterio.Affine(*BARRIER_GEOREF.transform)
+    transform = rasterio.Affine(*GEOREF.transform)
     thin = rasterio.features.rasterize(
         [shapely.LineString([_map(*p) for p in line])], out_shape=mask.shape, transform=transform
     ).astype(bool)

@@ -456,7 +456,8 @@ def _moisture_lines(path: Path, lines: tuple[tuple[int, str], ...]) -> tuple[Mod
         model = _integer(path, line, "fuel moisture model code", fields[0], low=0)
         percents = [_number(path, line, f"fuel moisture of model {model}", value) for value in fields[1:]]
         if model in moistures:
-            raise DataFileError(f"{path}, line {line}: fuel model {model} given twice (first on line {moistures[model].line})")
+            first = moistures[model].line
+            raise DataFileError(f"{path}, line {line}: fuel model {model} given twice (first on line {first})")
         try:
             moisture = FuelMoisture(*(float(units.percent_to_fraction(p)) for p in percents))
         except FiredevsError as error:
