@@ -12,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import rasterio
 
 from firedevs import units
 from firedevs.errors import DataFileError
@@ -294,3 +295,32 @@ def test_moisture_out_of_domain_names_the_line(tmp_path: Path) -> None:
     path.write_text(_input("").replace("0 3 4 6 70 100", "0 3 4 6 70 1000"))
     with pytest.raises(DataFileError, match=r"wet\.input, line 6: fuel model 0: .*live_woody"):
         read_farsite_input(path)
+
+
+@needs_flatland
+def test_farsite_head_slows_through_the_afternoon_under_constant_weather() -> None:
+    """The observation behind docs/farsite.md's research: the weather stream is the same every hour, yet the
+    head of FARSITE's fire (going south, wind from 0 degrees) slows hour by hour, from about 3.2 to 2.7 m/min:
+    a cause that changes through the afternoon (the dead fuel moisture conditioning), not a steady factor."""
+    weather = read_farsite_input(FLATLAND / "flatland_3mph0deg7hr_RAWS.input").weather
+    first = weather.records[0]
+    assert all(
+        (r.temperature_c, r.relative_humidity, r.wind_speed_mps, r.wind_from_deg, r.cloud_cover)
+        == (first.temperature_c, first.relative_humidity, first.wind_speed_mps, first.wind_from_deg, first.cloud_cover)
+        for r in weather.records
+    )
+    run = "flatland_centerIgnit_3mph0deg7hr_RAWS"
+    with rasterio.open(DATA / "farsite-flatland" / "outputs" / run / f"{run}_ArrivalTime.asc") as grid:
+        arrival_min = grid.read(1)
+        cell_m = grid.transform.a
+    ignited = np.argwhere(arrival_min == 0)
+    column = arrival_min[:, int(np.median(ignited[:, 1]))]
+    rows = np.arange(column.size)
+    ahead = (rows > ignited[:, 0].max()) & (column > 0)
+    hourly = []
+    for hour in range(6):
+        in_hour = ahead & (column > 60 * hour) & (column <= 60 * (hour + 1))
+        hourly.append(np.polyfit(column[in_hour], rows[in_hour] * cell_m, 1)[0])
+    assert np.all(np.diff(hourly) < 0)
+    # The first and last hours' rates as docs/farsite.md quotes them (to the 0.01 m/min printed there).
+    assert hourly[0] == pytest.approx(3.20, abs=0.005) and hourly[-1] == pytest.approx(2.70, abs=0.005)
