@@ -190,6 +190,31 @@ def test_unknown_switches_are_reported_not_dropped(tmp_path: Path) -> None:
     assert "SOME_NEW_SWITCH" in unknown[0].message
 
 
+NOT_MODELLED = {
+    "FARSITE_SPOT_PROBABILITY: 0.1": FarsiteFeature.SPOTTING,
+    "FARSITE_SPOT_IGNITION_DELAY: 5": FarsiteFeature.SPOTTING,
+    "SPOTTING_SEED: 7": FarsiteFeature.SPOTTING,
+    "CROWN_FIRE_METHOD: ScottReinhardt": FarsiteFeature.CROWN_FIRE,
+    "FOLIAR_MOISTURE_CONTENT: 90": FarsiteFeature.CROWN_FIRE,
+    "FARSITE_ACCELERATION_ON: 1": FarsiteFeature.ACCELERATION,
+    "CONDITIONING_PERIOD_END: 04 26 1100": FarsiteFeature.FUEL_MOISTURE_CONDITIONING,
+    "FARSITE_DISTANCE_RES: 30": FarsiteFeature.FRONT_RESOLUTION,
+    "FARSITE_MIN_IGNITION_VERTEX_DISTANCE: 15": FarsiteFeature.FRONT_RESOLUTION,
+    "FARSITE_FILL_BARRIERS: 1": FarsiteFeature.BARRIER_FILL,
+    "FARSITE_SECONDARY_VISIBLESTEP: 30": FarsiteFeature.OUTPUT_REQUESTS,
+    "HEATAREA:": FarsiteFeature.OUTPUT_REQUESTS,
+    "NUMBER_PROCESSORS: 4": FarsiteFeature.PROCESSORS,
+}
+
+
+@pytest.mark.parametrize("line", NOT_MODELLED)
+def test_every_switch_not_modelled_is_reported(tmp_path: Path, line: str) -> None:
+    project = _project(tmp_path, line + "\n")
+    name = line.partition(":")[0]
+    reported = [i for i in project.ignored if name in i.switches]
+    assert [i.feature for i in reported] == [NOT_MODELLED[line]] and reported[0].line == 8
+
+
 def test_a_project_over_the_new_year(tmp_path: Path) -> None:
     (tmp_path / "weather.raws").write_text(
         "RAWS_ELEVATION: 10\nRAWS: 3\n2019 12 31 2200 50 30 0 5 0 0\n2019 12 31 2300 50 30 0 5 0 0\n"
@@ -260,6 +285,7 @@ def test_bad_raws_files(tmp_path: Path, raws_text: str, expected: str) -> None:
         ("WIND_FILE: winds.wnd\n", r"line 8: WIND_FILE: wind \(.wnd\) streams are not supported"),
         ("WEATHER_FILE: w.wtr\n", r"line 8: WEATHER_FILE: daily weather \(.wtr\) streams are not supported"),
         ("CUSTOM_FUELS_FILE: c.fmd\n", r"line 8: CUSTOM_FUELS_FILE: custom fuel models are not supported"),
+        ("WIND_DATA: 1\n4 26 1200 3 0 0\n", r"line 8: WIND_DATA: wind data are not supported"),
         ("FARSITE_TIMESTEP: 5\n", r"line 8: FARSITE_TIMESTEP given twice \(first on line 4\)"),
         ("RAWS: 1\n2013 4 26 1200 77 25 0.00 3 0 25\n", r"line 7: expected one weather stream"),
         ("just some words\n", r"line 8: expected a 'SWITCH: value' line, got 'just some words'"),

@@ -307,3 +307,12 @@ def test_long_barrier_tiles_agree_with_every_cell_tested(tmp_path: Path) -> None
     row_index, col_index = np.mgrid[0:rows, 0:cols]
     every = shapely.intersects(line, shapely.box(col_index, row_index, col_index + 1, row_index + 1))
     np.testing.assert_array_equal(mask, every)
+
+
+def test_a_file_of_several_layers_is_refused(tmp_path: Path) -> None:
+    path = tmp_path / "two.gpkg"
+    point = shapely.to_wkb(np.array([shapely.Point(_map(1, 1))], dtype=object))
+    for layer in ("a", "b"):
+        pyogrio.raw.write(path, point, [], [], layer=layer, geometry_type="Point", crs="EPSG:5070", append=layer == "b")
+    with pytest.raises(DataFileError, match=r"two\.gpkg: expected one layer of features, got 2"):
+        ignition_cells(path, rows=ROWS, cols=COLS, georef=GEOREF)

@@ -92,7 +92,7 @@ class RawsRecord:
     wind_speed_mps: float  # at the stream's `WeatherStream.wind_height`
     wind_from_deg: float  # the direction the wind blows FROM, degrees clockwise from north, [0, 360)
     cloud_cover: float  # fraction, 0..1
-    line: int
+    line: int  # in the stream's source file
 
 
 @dataclass(frozen=True)
@@ -166,12 +166,12 @@ _SPOTTING = (
 )
 _CROWN_FIRE = ("CROWN_FIRE_METHOD", "FOLIAR_MOISTURE_CONTENT")
 _FRONT_RESOLUTION = ("FARSITE_DISTANCE_RES", "FARSITE_PERIMETER_RES", "FARSITE_MIN_IGNITION_VERTEX_DISTANCE")
-# FARSITE's output grid switches (icf_def.h, "Output Grid Switches").
+# FARSITE's output grid switches (icf_def.h, "Output Grid Switches") and its secondary output interval.
 _OUTPUT_REQUESTS = (
-    "FLAMELENGTH", "SPREADRATE", "INTENSITY", "HEATAREA", "CROWNSTATE", "SOLARRADIATION", "FUELMOISTURE1",
-    "FUELMOISTURE10", "FUELMOISTURE100", "FUELMOISTURE1000", "MIDFLAME", "HORIZRATE", "MAXSPREADDIR",
-    "ELLIPSEDIM_A", "ELLIPSEDIM_B", "ELLIPSEDIM_C", "MAXSPOT", "MAXSPOT_DIR", "MAXSPOT_DX", "WINDDIRGRID",
-    "WINDSPEEDGRID",
+    "FARSITE_SECONDARY_VISIBLESTEP", "FLAMELENGTH", "SPREADRATE", "INTENSITY", "HEATAREA", "CROWNSTATE",
+    "SOLARRADIATION", "FUELMOISTURE1", "FUELMOISTURE10", "FUELMOISTURE100", "FUELMOISTURE1000", "MIDFLAME",
+    "HORIZRATE", "MAXSPREADDIR", "ELLIPSEDIM_A", "ELLIPSEDIM_B", "ELLIPSEDIM_C", "MAXSPOT", "MAXSPOT_DIR",
+    "MAXSPOT_DX", "WINDDIRGRID", "WINDSPEEDGRID",
 )  # fmt: skip
 # Switches that change the fire and that firedevs cannot honour: refused rather than ignored.
 _UNSUPPORTED = {
@@ -191,10 +191,10 @@ _UNSUPPORTED = {
 _RAWS_SWITCHES = ("RAWS_ELEVATION", "RAWS_UNITS", "RAWS")
 _COUNTED = ("FUEL_MOISTURES_DATA", "RAWS")  # switches followed by as many data lines as their value says
 _KNOWN = {
-    "FARSITE_START_TIME", "FARSITE_END_TIME", "FARSITE_TIMESTEP", "FARSITE_VISIBLESTEP",
-    "FARSITE_SECONDARY_VISIBLESTEP", "FARSITE_ACCELERATION_ON", "FARSITE_FILL_BARRIERS", "FUEL_MOISTURES_DATA",
-    "FUEL_MOISTURE_FILE", "RAWS_FILE", "FARSITE_IGNITION_FILE", "FARSITE_BARRIER_FILE", "NUMBER_PROCESSORS",
-    "CONDITIONING_PERIOD_END", *_SPOTTING, *_CROWN_FIRE, *_FRONT_RESOLUTION, *_OUTPUT_REQUESTS, *_RAWS_SWITCHES,
+    "FARSITE_START_TIME", "FARSITE_END_TIME", "FARSITE_TIMESTEP", "FARSITE_VISIBLESTEP", "FARSITE_ACCELERATION_ON",
+    "FARSITE_FILL_BARRIERS", "FUEL_MOISTURES_DATA", "FUEL_MOISTURE_FILE", "RAWS_FILE", "FARSITE_IGNITION_FILE",
+    "FARSITE_BARRIER_FILE", "NUMBER_PROCESSORS", "CONDITIONING_PERIOD_END",
+    *_SPOTTING, *_CROWN_FIRE, *_FRONT_RESOLUTION, *_OUTPUT_REQUESTS, *_RAWS_SWITCHES,
 }  # fmt: skip
 _HEADER = re.compile(r"^FARSITE INPUTS FILE VERSION\b", re.IGNORECASE)
 
@@ -202,6 +202,10 @@ _HEADER = re.compile(r"^FARSITE INPUTS FILE VERSION\b", re.IGNORECASE)
 _RAWS_TEMPERATURE_F = (-50.0, 150.0)
 _RAWS_PRECIPITATION_IN = (0.0, 10.0)
 _RAWS_WIND_MPH = (0.0, 200.0)
+
+
+# A RAWS record as read: its time, its SI values in `RawsRecord` field order, and its line.
+_RawRecord = tuple[datetime, tuple[float, float, float, float, float, float], int]
 
 
 @dataclass(frozen=True)
@@ -237,6 +241,8 @@ def _switches(path: Path) -> dict[str, _Switch]:
         name = name.strip().upper()
         if not colon or not re.fullmatch(r"[A-Z0-9_]+", name):
             raise DataFileError(f"{path}, line {number}: expected a 'SWITCH: value' line, got {line!r}")
+        if name in _UNSUPPORTED:  # before its data lines, which would not parse as switches
+            raise DataFileError(f"{path}, line {number}: {name}: {_UNSUPPORTED[name]}")
         if name in found:
             raise DataFileError(f"{path}, line {number}: {name} given twice (first on line {found[name].line})")
         value = value.strip()
@@ -328,7 +334,7 @@ def _project_time(path: Path, switch: _Switch, year: int) -> tuple[int, int, int
 # --- RAWS -----------------------------------------------------------------------------------------------------
 
 
-def _raws_stream(path: Path, switches: dict[str, _Switch]) -> tuple[RawsUnits, float, list[tuple]]:
+def _raws_stream(path: Path, switches: dict[str, _Switch]) -> tuple[RawsUnits, float, list[_RawRecord]]:
     """The units, elevation (m) and raw records (datetime, SI values, line) of a RAWS stream's switches."""
     raws = switches["RAWS"]
     units_switch = switches.get("RAWS_UNITS")
@@ -411,7 +417,7 @@ def _resolve_beside(input_path: Path, line: int, switch: str, given: str) -> Pat
     )
 
 
-def _raws_file(path: Path) -> tuple[RawsUnits, float, list[tuple]]:
+def _raws_file(path: Path) -> tuple[RawsUnits, float, list[_RawRecord]]:
     """The stream of a ``.raws`` file: (units, elevation in m, raw records)."""
     switches = _switches(path)
     extra = sorted(set(switches) - set(_RAWS_SWITCHES))
@@ -424,7 +430,7 @@ def _raws_file(path: Path) -> tuple[RawsUnits, float, list[tuple]]:
 
 
 def _weather_stream(
-    source: Path, raws_units: RawsUnits, elevation_m: float, raw_records: list[tuple], start: datetime
+    source: Path, raws_units: RawsUnits, elevation_m: float, raw_records: list[_RawRecord], start: datetime
 ) -> WeatherStream:
     return WeatherStream(
         source=source,
@@ -547,9 +553,6 @@ def read_farsite_input(path: str | Path) -> FarsiteProject:
     """
     path = Path(path)
     switches = _switches(path)
-    for name, reason in _UNSUPPORTED.items():
-        if name in switches:
-            raise DataFileError(f"{path}, line {switches[name].line}: {name}: {reason}")
 
     # The weather stream: written inline, or in the file RAWS_FILE names.
     raws_file = switches.get("RAWS_FILE")

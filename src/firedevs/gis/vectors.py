@@ -70,6 +70,9 @@ def _read_in_grid_space(path: str | Path, rows: int, cols: int, georef: GeoRefer
     path = Path(path)
     a, c, e, f = _check_grid(rows, cols, georef)
     try:
+        layers = pyogrio.list_layers(path)
+        if len(layers) != 1:
+            raise DataFileError(f"{path}: expected one layer of features, got {len(layers)}: {list(layers[:, 0])}")
         meta, fids, wkb, _fields = pyogrio.raw.read(path, return_fids=True)
     except (pyogrio.errors.DataSourceError, pyogrio.errors.DataLayerError, OSError) as error:
         raise DataFileError(f"{path}: cannot read the vector file ({error})") from error
