@@ -309,6 +309,15 @@ def test_start_outside_the_stream_and_bad_times(tmp_path: Path) -> None:
     path.write_text(_input("").replace("04 26 1200", "05 26 1200"))
     with pytest.raises(DataFileError, match=r"line 2: FARSITE_START_TIME '05 26 1200': expected a time within"):
         read_farsite_input(path)
+    path = tmp_path / "before.input"
+    path.write_text(_input("").replace("FARSITE_END_TIME: 04 26 1400", "FARSITE_END_TIME: 04 26 1100"))
+    with pytest.raises(DataFileError, match=r"line 3: FARSITE_END_TIME '04 26 1100': expected a time after the start"):
+        read_farsite_input(path)  # read as next year's 26 April, far past the weather stream
+    path.write_text(_input("").replace("FARSITE_END_TIME: 04 26 1400", "FARSITE_END_TIME: 04 26 2000"))
+    assert read_farsite_input(path).duration_s == 8 * 3600  # FARSITE holds the last record (14:00) for 6 h
+    path.write_text(_input("").replace("FARSITE_END_TIME: 04 26 1400", "FARSITE_END_TIME: 04 26 2001"))
+    with pytest.raises(DataFileError, match=r"at most 6 h after the last record"):
+        read_farsite_input(path)
     path = tmp_path / "bad.input"
     path.write_text(_input("").replace("FARSITE_END_TIME: 04 26 1400", "FARSITE_END_TIME: 04 26"))
     with pytest.raises(DataFileError, match=r"line 3: FARSITE_END_TIME: expected 3 values, got 2"):

@@ -18,7 +18,7 @@ import math
 import re
 from collections.abc import Iterator
 from dataclasses import dataclass
-from datetime import datetime
+from datetime import datetime, timedelta
 from pathlib import Path, PureWindowsPath
 
 from firedevs import units
@@ -27,6 +27,9 @@ from firedevs.fire import FuelMoisture, WindHeight
 
 #: The fuel model code of FUEL_MOISTURES_DATA's default line: its moistures apply to every model without its own.
 DEFAULT_FUEL_MODEL = 0
+#: FARSITE holds a RAWS stream's last record for 6 hours (icf_def.h ``e_RAWS_ExtHr``, used by
+#: ``ICF::RAWS_WeatherData``); a project may not end later than that.
+RAWS_EXTENSION = timedelta(hours=6)
 
 
 class RawsUnits(enum.Enum):
@@ -594,6 +597,12 @@ def read_farsite_input(path: str | Path) -> FarsiteProject:
     end = _datetime(path, end_switch.line, end_switch.name, *_project_time(path, end_switch, start.year))
     if end <= start:  # FARSITE_END_TIME names no year: an end before the start is in the next year
         end = _datetime(path, end_switch.line, end_switch.name, *_project_time(path, end_switch, start.year + 1))
+    if end > last_time + RAWS_EXTENSION:
+        raise DataFileError(
+            f"{path}, line {end_switch.line}: FARSITE_END_TIME {end_switch.value!r}: expected a time after the start "
+            f"({start:%m %d %H%M}) and at most {RAWS_EXTENSION.total_seconds() / 3600:g} h after the last record of "
+            f"the weather stream {source} ({last_time:%m %d %H%M}), got {end:%Y-%m-%d %H:%M}"
+        )
     step = switches["FARSITE_TIMESTEP"]
     time_step_s = _number(path, step.line, step.name, step.value) * units.S_PER_MIN
     if time_step_s <= 0:
