@@ -1,20 +1,42 @@
-"""firedevs.gis: the GIS interface of the spec, landscapes read from GeoTIFF and LCP files.
+"""firedevs.gis: the GIS interface of the spec: landscapes from GeoTIFF and LCP files, FARSITE
+projects, ignitions and barriers from vector files.
 
-The only package of firedevs that imports rasterio.
+The only package of firedevs that imports rasterio (and the vector stack: pyogrio, shapely, pyproj).
 """
 
 from firedevs.gis._landscape import NO_FUEL, NONBURNABLE_CODES, GeoReference, Landscape, LandscapeSource, SlopeUnits
 from firedevs.gis._raster import read_geotiff_landscape, read_landscape, read_lcp, write_raster
+from firedevs.gis.farsite import (
+    FarsiteFeature,
+    FarsiteProject,
+    IgnoredFeature,
+    RawsRecord,
+    WeatherStream,
+    read_farsite_input,
+    read_raws,
+)
+from firedevs.gis.vectors import PolygonCells, barrier_mask, ignition_cells, move_path_cells
 
 __all__ = [
     "NO_FUEL",
     "NONBURNABLE_CODES",
+    "FarsiteFeature",
+    "FarsiteProject",
     "GeoReference",
+    "IgnoredFeature",
     "Landscape",
     "LandscapeSource",
+    "PolygonCells",
+    "RawsRecord",
     "SlopeUnits",
+    "WeatherStream",
+    "barrier_mask",
+    "ignition_cells",
+    "move_path_cells",
+    "read_farsite_input",
     "read_geotiff_landscape",
     "read_landscape",
     "read_lcp",
+    "read_raws",
     "write_raster",
 ]
