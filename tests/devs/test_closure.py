@@ -1,23 +1,20 @@
-"""Closure under coupling: the closed atomic model behaves exactly as the coupled model."""
+"""Closure under coupling: the closed atomic model behaves as the coupled model.
+
+Hand-worked cases and regressions; the random models are in test_closure_properties.py.
+"""
 
 from __future__ import annotations
 
-import dataclasses
+from fractions import Fraction
 from typing import Any
 
 import pytest
-from hypothesis import HealthCheck, given, settings
-from hypothesis import strategies as st
 
-from firedevs.devs import INFINITY, Atomic, Coupled, Inputs, Model, Simulator, TraceRecorder, iter_atomics
+from firedevs.devs import INFINITY, Atomic, Coupled, Inputs, Model, OutPort, Semantics, Simulator, TraceKind, TraceRecorder
 from firedevs.devs.closure import ClosedModel, close
 from firedevs.devs.devstone import DevstoneVariant, expected_counts, run_devstone
-from firedevs.errors import ModelError
+from firedevs.errors import ModelError, SimulationError
 from tests.devs.models import Generator, Recorder
-
-# Time advances are multiples of 1/4, so that every sum of times is exact in binary floating
-# point and the two forms can be compared to the bit (see the closure module's note on rounding).
-QUARTERS = st.integers(min_value=0, max_value=12).map(lambda q: q / 4)
 
 
 class Timer(Atomic):
@@ -50,173 +47,6 @@ def test_timers_fire_at_their_own_times_when_closed() -> None:
     sim = Simulator(close(top))
     sim.run()
     assert [(event.time, event.value) for event in sim.outputs] == [(1.0, "t1"), (3.0, "t3")]
-
-
-@dataclasses.dataclass(frozen=True)
-class RuleSpec:
-    """A random but deterministic atomic model: its time advances, output and reaction rules."""
-
-    name: str
-    n_in: int
-    n_out: int
-    delays: tuple[float, ...]
-    ext_weight: int
-    passive_after: int
-
-
-class RuleAtomic(Atomic):
-    """State (count, memory): ta cycles through ``delays``; input and elapsed time enter memory."""
-
-    __slots__ = ("spec",)
-
-    def __init__(self, spec: RuleSpec) -> None:
-        super().__init__(spec.name, (0, 0.0))
-        self.spec = spec
-        for k in range(spec.n_in):
-            self.add_in_port(f"in{k}")
-        for k in range(spec.n_out):
-            self.add_out_port(f"out{k}")
-
-    def ta(self, s: tuple[int, float]) -> float:
-        count, _ = s
-        if count >= self.spec.passive_after:
-            return INFINITY
-        return self.spec.delays[count % len(self.spec.delays)]
-
-    def delta_int(self, s: tuple[int, float]) -> tuple[int, float]:
-        return (s[0] + 1, s[1])
-
-    def delta_ext(self, s: tuple[int, float], e: float, x: Inputs) -> tuple[int, float]:
-        received = sum(sum(v for v in bag if isinstance(v, int)) for bag in x.values())
-        return (s[0] % 3, s[1] + e + self.spec.ext_weight * received + len(x))
-
-    def output(self, s: tuple[int, float]) -> dict:
-        if not self._out_ports:
-            return {}
-        port = self._out_ports[s[0] % len(self._out_ports)]
-        return {port: [s[0] + int(s[1]) % 7]}
-
-
-@dataclasses.dataclass(frozen=True)
-class CoupledSpec:
-    name: str
-    n_in: int
-    n_out: int
-    components: tuple[Any, ...]  # RuleSpec or CoupledSpec
-    # (src, src_port, dst, dst_port) with src/dst an index into components or -1 for self
-    couplings: tuple[tuple[int, int, int, int], ...]
-    close_it: bool
-
-
-def build(spec: Any, close_inner: bool = False) -> Model:
-    """The model of ``spec``; with ``close_inner``, inner coupled models marked ``close_it`` are closed."""
-    if isinstance(spec, RuleSpec):
-        return RuleAtomic(spec)
-    coupled = Coupled(spec.name)
-    for k in range(spec.n_in):
-        coupled.add_in_port(f"in{k}")
-    for k in range(spec.n_out):
-        coupled.add_out_port(f"out{k}")
-    members = []
-    for component in spec.components:
-        model = build(component, close_inner)
-        if close_inner and isinstance(component, CoupledSpec) and component.close_it:
-            model = close(model)
-        members.append(coupled.add_component(model))
-    for src, src_port, dst, dst_port in dict.fromkeys(spec.couplings):  # each drawn coupling once
-        source = coupled if src < 0 else members[src]
-        target = coupled if dst < 0 else members[dst]
-        sp = source.in_ports[src_port] if src < 0 else source.out_ports[src_port]
-        dp = target.out_ports[dst_port] if dst < 0 else target.in_ports[dst_port]
-        coupled.connect(source, sp, target, dp)
-    return coupled
-
-
-@st.composite
-def rule_specs(draw: st.DrawFn, name: str) -> RuleSpec:
-    return RuleSpec(
-        name=name,
-        n_in=draw(st.integers(1, 2)),
-        n_out=draw(st.integers(0, 2)),
-        delays=tuple(draw(st.lists(QUARTERS, min_size=1, max_size=3))),
-        ext_weight=draw(st.integers(0, 3)),
-        passive_after=draw(st.integers(1, 6)),
-    )
-
-
-@st.composite
-def coupled_specs(draw: st.DrawFn, name: str = "root", depth: int = 0) -> CoupledSpec:
-    n_components = draw(st.integers(1, 4))
-    components: list[Any] = []
-    for k in range(n_components):
-        child = f"{name}_{k}"
-        if depth < 3 and draw(st.booleans()) and draw(st.booleans()):
-            components.append(draw(coupled_specs(child, depth + 1)))
-        else:
-            components.append(draw(rule_specs(child)))
-    n_in, n_out = draw(st.integers(1, 2)), draw(st.integers(1, 2))
-    couplings = []
-    for _ in range(draw(st.integers(1, 8))):
-        kind = draw(st.sampled_from(["eic", "ic", "eoc"]))
-        dst = draw(st.integers(0, n_components - 1))
-        if kind == "eic":
-            couplings.append((-1, draw(st.integers(0, n_in - 1)), dst, draw(st.integers(0, components[dst].n_in - 1))))
-            continue
-        src = draw(st.integers(0, n_components - 1))
-        if components[src].n_out == 0:
-            continue
-        src_port = draw(st.integers(0, components[src].n_out - 1))
-        if kind == "eoc":
-            couplings.append((src, src_port, -1, draw(st.integers(0, n_out - 1))))
-        elif src != dst:
-            couplings.append((src, src_port, dst, draw(st.integers(0, components[dst].n_in - 1))))
-    return CoupledSpec(name, n_in, n_out, tuple(components), tuple(couplings), draw(st.booleans()))
-
-
-def simulate(model: Model, inputs: list[tuple[float, int, int]], until: float) -> tuple[list, dict, tuple]:
-    sim = Simulator(model)
-    for time, port, value in inputs:
-        sim.inject(model.in_ports[port % len(model.in_ports)], value, time)
-    stats = sim.run(until=until)
-    outputs = [(event.time, event.port, event.value) for event in sim.outputs]
-    if isinstance(model, ClosedModel):
-        states = model.component_states()
-        counts = model.transition_counts()
-    else:
-        states = {atomic.path: atomic.state for atomic in iter_atomics(model)}
-        counts = (stats.internal_transitions, stats.external_transitions, stats.confluent_transitions, stats.messages)
-        # Components closed inside the hierarchy count their own innermost transitions.
-        for atomic in iter_atomics(model):
-            if isinstance(atomic, ClosedModel):
-                states.pop(atomic.path)
-                states.update(atomic.component_states())
-    return outputs, states, counts
-
-
-INPUTS = st.lists(st.tuples(QUARTERS.map(lambda q: q * 2), st.integers(0, 1), st.integers(0, 9)), max_size=6)
-
-
-@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow], derandomize=True)
-@given(spec=coupled_specs(), inputs=INPUTS, until=st.sampled_from([5.0, 12.5, INFINITY]))
-def test_closed_form_agrees_with_hierarchical_simulation(spec: CoupledSpec, inputs: list, until: float) -> None:
-    outputs, states, counts = simulate(build(spec), inputs, until)
-    closed_outputs, closed_states, closed_counts = simulate(close(build(spec)), inputs, until)
-    assert closed_outputs == outputs
-    assert closed_states == states
-    assert closed_counts == counts
-
-
-@settings(max_examples=100, deadline=None, suppress_health_check=[HealthCheck.too_slow], derandomize=True)
-@given(spec=coupled_specs(), inputs=INPUTS)
-def test_closing_models_that_contain_closed_models(spec: CoupledSpec, inputs: list) -> None:
-    plain = simulate(build(spec), inputs, INFINITY)
-    partly_closed_model = build(spec, close_inner=True)
-    partly_closed = simulate(partly_closed_model, inputs, INFINITY)
-    fully_closed = simulate(close(build(spec, close_inner=True)), inputs, INFINITY)
-    assert partly_closed[0] == plain[0] and fully_closed[0] == plain[0]
-    assert partly_closed[1] == plain[1] and fully_closed[1] == plain[1]
-    # Transitions of the closed inner models are not the simulator's: compare the totals.
-    assert fully_closed[2] == plain[2]
 
 
 @pytest.mark.parametrize("variant", list(DevstoneVariant))
@@ -268,3 +98,153 @@ def test_closing_an_atomic_returns_it() -> None:
 def test_closing_something_else_is_refused() -> None:
     with pytest.raises(ModelError, match="not a DEVS model"):
         close("a coupled model")  # type: ignore[arg-type]
+
+
+# -- empty bags ---------------------------------------------------------------------------------------
+class Talker(Atomic):
+    """Fires at 1, 2, 3, ... (``count`` times), sending the bag ``bags[k]`` at its k-th event."""
+
+    __slots__ = ("bags",)
+    out = OutPort()
+
+    def __init__(self, name: str, bags: list[list[Any]]) -> None:
+        super().__init__(name, 0)
+        self.bags = bags
+
+    def ta(self, s: int) -> float:
+        return 1.0 if s < len(self.bags) else INFINITY
+
+    def delta_int(self, s: int) -> int:
+        return s + 1
+
+    def output(self, s: int) -> dict:
+        return {self.out: self.bags[s]}
+
+
+class Ticker(Recorder):
+    """A Recorder that also fires every second: it is imminent when the Talker talks; it logs
+    ("conf", bag) for a confluent transition and ("int", None) for an internal one."""
+
+    __slots__ = ()
+
+    def __init__(self, name: str) -> None:
+        super().__init__(name)
+        self.state = ("ticking",)
+
+    def ta(self, s: tuple) -> float:
+        return 1.0
+
+    def delta_int(self, s: tuple) -> tuple:
+        self.log.append(("int", None))
+        return s
+
+    def delta_conf(self, s: tuple, x: Inputs) -> tuple:
+        self.log.append(("conf", list(x[self.in_])))
+        return s
+
+
+def test_an_empty_bag_is_no_event_inside_a_closed_model() -> None:
+    # The oracle is Parallel DEVS itself: only a non-empty bag is input. Written against the closure
+    # alone (the hierarchy's simulator has the same defect until the kernel fix lands). The old
+    # closure gave the passive receiver an external transition at 1 (log (1.0, [])), the ticking
+    # receiver a confluent one at 1, and put an empty bag on the closed model's output at 1.
+    top = Coupled("top")
+    top.add_out_port("out")
+    talker = top.add_component(Talker("talker", [[], ["x"]]))
+    passive = top.add_component(Recorder("passive"))
+    ticking = top.add_component(Ticker("ticking"))
+    for receiver in (passive, ticking):
+        top.connect(talker, "out", receiver, "in")
+    top.connect(talker, "out", top, "out")
+    closed = close(top)
+    recorder = TraceRecorder()
+    sim = Simulator(closed, tracer=recorder)
+    sim.run(until=2.5)
+    assert passive.log == [(2.0, ["x"])]  # elapsed 2: no transition at 1
+    assert ticking.log == [("int", None), ("conf", ["x"])]
+    outputs = [(r.time, r.detail) for r in recorder.records if r.kind is TraceKind.OUTPUT]
+    assert outputs == [(2.0, ("out", ["x"]))]
+    # internal: talker 2, ticking 1; external: passive 1; confluent: ticking 1; messages: 2.
+    assert closed.transition_counts() == (3, 1, 1, 2)
+
+
+# -- the time origin ----------------------------------------------------------------------------------
+def generator_and_relay(period: float, count: int = 10) -> Coupled:
+    """A generator of period ``period`` and a zero-delay relay of the input, both to the output."""
+    top = Coupled("top")
+    top.add_in_port("in")
+    top.add_out_port("out")
+    gen = top.add_component(Generator("gen", period=period, count=count))
+    relay = top.add_component(Recorder("relay", delay=period * 0))  # zero of the period's type
+    top.connect(gen, "out", top, "out")
+    top.connect(top, "in", relay, "in")
+    top.connect(relay, "out", top, "out")
+    return top
+
+
+def outputs_from(model: Model, start: Any, inputs: list[tuple[Any, int]]) -> list[tuple[Any, Any]]:
+    sim = Simulator(model, start_time=start)
+    for time, value in inputs:
+        sim.inject("in", value, time)
+    sim.run()
+    return [(event.time, event.value) for event in sim.outputs]
+
+
+def test_a_closed_model_started_later_gives_the_hierarchys_outputs() -> None:
+    # The issue's case: period 0.1 from 0.1 puts the generator's third event at 0.1+0.1+0.1+0.1 = 0.4
+    # exactly, with the input. The old closure kept its own clock from 0 and had it at
+    # 0.4000000000000001 (0.1+0.1+0.1 = 0.30000000000000004 on its clock, then + 0.1000...03 on the
+    # simulator's).
+    hierarchy = outputs_from(generator_and_relay(0.1), 0.1, [(0.4, 7)])
+    assert (0.4, 2) in hierarchy and (0.4, 7) in hierarchy  # the oracle: both at 0.4
+    closed = outputs_from(close(generator_and_relay(0.1)), 0.1, [(0.4, 7)])
+    assert sorted(closed) == sorted(hierarchy)
+
+
+@pytest.mark.parametrize(
+    ("period", "start", "input_time"),
+    [
+        (Fraction(1, 10), Fraction(1, 10), Fraction(2, 5)),
+        (Fraction(1, 3), Fraction(-7, 3), Fraction(0)),
+        (Fraction(2, 7), Fraction(1000, 7), Fraction(1006, 7) + Fraction(1, 10**9)),
+    ],
+)
+def test_fraction_times_give_exactly_the_hierarchys_outputs(period: Fraction, start: Fraction, input_time: Fraction) -> None:
+    # The oracle: the generator's k-th output is at start + (k + 1) * period, exactly, and the relay's
+    # at the input time. Closed once and closed twice (the closure of a model holding a closure).
+    count = 10
+    expected = sorted([(start + (k + 1) * period, k) for k in range(count)] + [(input_time, 7)])
+    hierarchy = outputs_from(generator_and_relay(period, count), start, [(input_time, 7)])
+    assert sorted(hierarchy) == expected
+    assert all(type(time) is Fraction for time, _ in hierarchy)
+    assert sorted(outputs_from(close(generator_and_relay(period, count)), start, [(input_time, 7)])) == expected
+    outer = Coupled("outer")
+    outer.add_in_port("in")
+    outer.add_out_port("out")
+    inner = outer.add_component(close(generator_and_relay(period, count)))
+    outer.connect(outer, "in", inner, "in")
+    outer.connect(inner, "out", outer, "out")
+    assert sorted(outputs_from(close(outer), start, [(input_time, 7)])) == expected
+
+
+def test_a_closed_model_belongs_to_one_simulation() -> None:
+    # Its state (the components' states and times) is changed in place: a second simulator on it
+    # would start from where the first left it, on another clock. It is refused, not run wrong.
+    closed = close(generator_and_relay(0.5))
+    Simulator(closed).run(until=2.0)
+    second = Simulator(closed, start_time=0.0)
+    with pytest.raises(SimulationError, match="one simulation"):
+        second.run()
+
+
+# -- Classic DEVS -------------------------------------------------------------------------------------
+def test_a_closed_model_declares_that_it_needs_parallel_semantics() -> None:
+    assert close(generator_and_relay(0.5)).requires_parallel_semantics is True
+
+
+@pytest.mark.xfail(strict=True, reason="needs the simulator's check from branch k-sim")
+def test_a_closed_model_is_refused_under_classic_semantics() -> None:
+    # A closed model fires all its imminent components in one transition: under Classic DEVS the
+    # hierarchy fires one at a time, so the closure does not preserve Classic semantics.
+    with pytest.raises(SimulationError):
+        Simulator(close(generator_and_relay(0.5)), semantics=Semantics.CLASSIC)

@@ -12,17 +12,41 @@ Nested coupled models are resolved into direct connections first (as the simulat
 is the closure of the closures of the inner levels, composed. A closed model is an ``Atomic`` like
 any other, so it can be coupled into larger models and closed again.
 
-Times are added and subtracted as the simulator does; when they are exactly representable
-(integers, dyadic fractions or ``fractions.Fraction``) the closed form reproduces the hierarchical
-simulation to the bit; otherwise the two may differ by rounding in the last place.
+Time origin. The components' times are absolute: on the clock of whatever drives the closed model
+(a simulator, or the closed model it is a component of), which is where the hierarchy would have
+them. Until its first transition a closed model does not know that clock's start, so its
+components' times are offsets from it; its first transition reads the start (its ``time_last``,
+which its simulator sets to ``start_time``) and turns them into absolute times, ``start + ta``, as
+the hierarchy's simulator computes them. Each transition then takes its time from its driver:
+``time_last + ta(s)`` for an internal or confluent one, ``time_last + e`` for an external one, and
+``ta`` is chosen so that ``time_last + ta`` lands on the next component event (``time_until``).
+
+Equality with the hierarchy. Every component time is computed with the same operations, in the
+same order, as the hierarchy's simulator computes it. With exact time arithmetic (integers,
+``fractions.Fraction``, or floats whose sums and differences are all exact, such as small dyadic
+fractions) the closed form reproduces the hierarchical simulation exactly: same outputs at the
+same times, same states. With rounded floating point the driver tells a closed model only
+``time_last`` and ``ta`` or ``e``, not the time itself, and two things can then be one unit in the
+last place (ulp) off: a component time that no ``time_last + ta`` reaches (``time_until`` lands
+on the next float above), and an input time ``t`` when ``t - time_last`` was a rounding tie (two
+times give the same ``e``; the closed model takes ``time_last + e``). Such an event happens one ulp
+late or early, and may then fall apart from (or together with) an event the hierarchy has at the
+same instant (one ulp away). Exact equality with floats would need the simulator to pass the
+absolute time of each transition.
+
+Parallel DEVS only. A transition of the closed model fires all its imminent components at once,
+with bags and confluent transitions: the Parallel DEVS closure. Under Classic DEVS semantics the
+hierarchy fires one imminent model at a time; the closed model would not, so it declares
+``requires_parallel_semantics`` and a simulator in Classic mode refuses it.
 """
 
 from __future__ import annotations
 
 import heapq
+import math
 from typing import Any
 
-from firedevs.devs._model import INFINITY, Atomic, Coupled, Inputs, Model, Outputs, iter_atomics
+from firedevs.devs._model import INFINITY, Atomic, Coupled, Inputs, Model, Outputs, iter_atomics, time_until
 from firedevs.devs._ports import Port
 from firedevs.devs._routing import OUTSIDE, RouteTable
 from firedevs.errors import ModelError, SimulationError
@@ -30,20 +54,29 @@ from firedevs.errors import ModelError, SimulationError
 _TO_OUTPUT = -1  # a route's component index that means: an output port of the closed model
 
 
-class ClosureState:
-    """The total states of every component, on the closed model's clock.
+#: ``time_next[i]`` of a component collected for firing: NaN equals no heap entry's time, so every
+#: other entry for it is stale (a number such as -1 could be a real time, start times may be negative).
+_COLLECTED = math.nan
 
-    ``clock`` is the time of the closed model's last transition (its own time origin is 0);
-    component ``i`` has state ``states[i]``, last event at ``time_last[i]`` and next event at
-    ``time_next[i]`` on that clock. ``heap`` orders ``(time_next, i)`` for the imminent search.
+
+class ClosureState:
+    """The total states of every component, on the clock of the closed model's driver.
+
+    ``clock`` is the driver's time of the closed model's last transition; component ``i`` has state
+    ``states[i]``, last event at ``time_last[i]`` and next event at ``time_next[i]``. Until
+    ``anchored``, ``clock`` is 0 and the times are offsets from the driver's start time (see the
+    module documentation). ``heap`` orders ``(time_next, i)`` for the imminent search.
     """
 
-    __slots__ = ("clock", "states", "time_last", "time_next", "heap", "version")
+    __slots__ = ("clock", "anchored", "states", "time_last", "time_next", "heap", "version")
 
     def __init__(self, states: list[Any], time_next: list[float]) -> None:
-        self.clock = 0.0
+        # The integer 0, which keeps the type of the times added to it (a float 0.0 would turn
+        # Fraction times into floats).
+        self.clock = 0
+        self.anchored = False
         self.states = states
-        self.time_last = [0.0] * len(states)
+        self.time_last = [0] * len(states)
         self.time_next = time_next
         self.heap = [(tn, i) for i, tn in enumerate(time_next) if tn < INFINITY]
         heapq.heapify(self.heap)
@@ -52,6 +85,10 @@ class ClosureState:
 
 class ClosedModel(Atomic):
     """The atomic model equivalent to ``coupled``; see the module documentation."""
+
+    #: Its transitions are Parallel DEVS ones (all imminent components at once): a simulator with
+    #: Classic DEVS semantics refuses it.
+    requires_parallel_semantics = True
 
     __slots__ = ("coupled", "components", "_path_suffixes", "_routes_of", "_input_routes", "_is_closed", "_cache", "_counts")
 
@@ -99,7 +136,7 @@ class ClosedModel(Atomic):
     def ta(self, s: ClosureState) -> float:
         if not s.heap:
             return INFINITY
-        return s.heap[0][0] - s.clock
+        return time_until(s.clock, s.heap[0][0])
 
     def output(self, s: ClosureState) -> Outputs:
         if not s.heap:
@@ -109,19 +146,24 @@ class ClosedModel(Atomic):
         routes_of = self._routes_of
         for i, out in outputs:
             for port, values in out.items():
+                if not values:
+                    continue  # an empty bag is no event
                 for dst, dst_port in routes_of[i][port.index]:
                     if dst == _TO_OUTPUT:
                         result.setdefault(dst_port, []).extend(values)
         return result
 
+    # The simulator gives a transition no time, only ``time_last`` (which it keeps on the model) and
+    # ``e``; a closed model inside another gets absolute times from it through ``_step``.
     def delta_int(self, s: ClosureState) -> ClosureState:
-        return self._advance(s, s.heap[0][0], None, imminent=True)
+        return self._step(s, self.time_last, None, None)
 
     def delta_ext(self, s: ClosureState, e: float, x: Inputs) -> ClosureState:
-        return self._advance(s, s.clock + e, x, imminent=False)
+        time_last = self.time_last
+        return self._step(s, time_last, self._input_time(s, time_last, e), x)
 
     def delta_conf(self, s: ClosureState, x: Inputs) -> ClosureState:
-        return self._advance(s, s.heap[0][0], x, imminent=True)
+        return self._step(s, self.time_last, None, x)
 
     # -- inspection ---------------------------------------------------------------------------------
     def component_states(self, path: str | None = None) -> dict[str, Any]:
@@ -156,6 +198,58 @@ class ClosedModel(Atomic):
         return internal, external, confluent, messages
 
     # -- the construction ---------------------------------------------------------------------------
+    def _step(self, s: ClosureState, time_last: float, input_time: float | None, x: Inputs | None) -> ClosureState:
+        """The transition its driver makes: external at ``input_time``, or (None) internal or
+        confluent at ``time_last + ta(s)``; ``time_last`` is the driver's time of the last one."""
+        # What the driver added to time_last to schedule this transition, before anchoring changes it.
+        driver_time = time_last + self.ta(s) if input_time is None else input_time
+        if not s.anchored:
+            self._anchor(s, time_last)
+        elif s.clock != time_last and not abs(s.clock - time_last) <= math.ulp(time_last):
+            # One ulp apart: an input time recovered from a rounding tie (see _input_time).
+            raise SimulationError(
+                f"closed model {self.path!r}: its last transition was at {s.clock!r} but its simulator "
+                f"says {time_last!r}; a closed model's state belongs to one simulation"
+            )
+        if input_time is None:
+            self._advance(s, s.heap[0][0], x, imminent=True)
+        else:
+            if s.heap and input_time >= s.heap[0][0]:
+                # Only when time_until could not land on a component's time (see the module
+                # documentation): the input comes just before it, as the driver has it.
+                input_time = math.nextafter(s.heap[0][0], -INFINITY)
+            self._advance(s, input_time, x, imminent=False)
+        s.clock = driver_time
+        return s
+
+    @staticmethod
+    def _input_time(s: ClosureState, time_last: float, e: float) -> float:
+        """The time of an external transition ``e`` after ``time_last``: ``time_last + e``, unless
+        that time is not one the driver could have (its ``t - time_last`` is not ``e``, or it is not
+        before the driver's next internal event), then the neighbouring float that is."""
+        t = time_last + e
+        if type(t) is not float:
+            return t  # exact arithmetic (Fraction, int): nothing to recover
+        upper = time_last + (time_until(s.clock, s.heap[0][0]) if s.heap else INFINITY)
+        if t - time_last == e and t < upper:
+            return t
+        for candidate in (math.nextafter(t, -INFINITY), math.nextafter(t, INFINITY)):
+            if candidate - time_last == e and time_last <= candidate < upper:
+                return candidate
+        return min(t, math.nextafter(upper, -INFINITY))
+
+    def _anchor(self, s: ClosureState, start: float) -> None:
+        """Turn component times from offsets into times on the driver's clock, which starts at ``start``."""
+        time_next = s.time_next
+        for i, offset in enumerate(time_next):
+            if offset < INFINITY:
+                time_next[i] = start + offset
+        s.time_last = [start] * len(time_next)
+        s.heap = [(tn, i) for i, tn in enumerate(time_next) if tn < INFINITY]
+        heapq.heapify(s.heap)
+        s.clock = start
+        s.anchored = True
+
     def _imminent_outputs(self, s: ClosureState, t: float) -> list[tuple[int, Outputs]]:
         """Outputs of the components whose next event is at ``t``, in Select order (cached)."""
         cache = self._cache
@@ -189,11 +283,13 @@ class ClosedModel(Atomic):
             while heap and heap[0][0] == t:
                 _, i = heapq.heappop(heap)
                 if time_next[i] == t:
-                    time_next[i] = -1.0  # collected; duplicates of its entry are now stale
+                    time_next[i] = _COLLECTED  # duplicates of its entry are now stale
                     firing.append(i)
         inbox: dict[int, dict[Port, list[Any]]] = {}
 
         def deliver(route: tuple[tuple[int, Port], ...], values: Any) -> None:
+            if not values:
+                return  # an empty bag is no event
             for dst, dst_port in route:
                 if dst == _TO_OUTPUT:
                     continue  # sent out by the output function already
@@ -211,24 +307,25 @@ class ClosedModel(Atomic):
 
         for i in firing:
             xi = inbox.pop(i, None)
-            if xi is None:
+            if is_closed[i]:
+                new = components[i]._step(states[i], time_last[i], None, xi)
+            elif xi is None:
                 new = components[i].delta_int(states[i])
-                kind = 0
+                counts[0] += 1
             else:
                 new = components[i].delta_conf(states[i], xi)
-                kind = 2
-            if not is_closed[i]:
-                counts[kind] += 1
+                counts[2] += 1
             self._settle(s, i, new, t)
         for j, xj in inbox.items():
             e = t - time_last[j]
             if not 0.0 <= e:
                 raise SimulationError(f"{self.name!r}: component {components[j].path!r} would go back in time")
-            new = components[j].delta_ext(states[j], e, xj)
-            if not is_closed[j]:
+            if is_closed[j]:
+                new = components[j]._step(states[j], time_last[j], t, xj)
+            else:
+                new = components[j].delta_ext(states[j], e, xj)
                 counts[1] += 1
             self._settle(s, j, new, t)
-        s.clock = t
         while heap and time_next[heap[0][1]] != heap[0][0]:
             heapq.heappop(heap)  # keep the top valid, so that ta is a plain read
         s.version += 1
