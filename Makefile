@@ -5,10 +5,11 @@ BIN := $(VENV)/bin
 
 .PHONY: run test bench clean
 
-$(BIN)/.installed: pyproject.toml
+# The test tools are pinned by constraints/test.txt, so that a new release cannot change (or hang) the tests.
+$(BIN)/.installed: pyproject.toml constraints/test.txt
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/pip install --quiet --upgrade pip
-	$(BIN)/pip install --quiet -e '.[test,bench]'
+	$(BIN)/pip install --quiet -c constraints/test.txt -e '.[test,bench]'
 	touch $@
 
 run: $(BIN)/.installed

@@ -18,21 +18,25 @@ them. Until its first transition a closed model does not know that clock's start
 components' times are offsets from it; its first transition reads the start (its ``time_last``,
 which its simulator sets to ``start_time``) and turns them into absolute times, ``start + ta``, as
 the hierarchy's simulator computes them. Each transition then takes its time from its driver:
-``time_last + ta(s)`` for an internal or confluent one, ``time_last + e`` for an external one, and
-``ta`` is chosen so that ``time_last + ta`` lands on the next component event (``time_until``).
+``time_last + ta(s)`` for an internal or confluent one, ``time_last + e`` for an external one. ``ta``
+is the next component's own time advance when that component took its last transition with the
+closed model (the driver then adds the very number the hierarchy adds), and otherwise the
+``time_until`` that lands ``time_last + ta`` on the next component time.
 
 Equality with the hierarchy. Every component time is computed with the same operations, in the
 same order, as the hierarchy's simulator computes it. With exact time arithmetic (integers,
 ``fractions.Fraction``, or floats whose sums and differences are all exact, such as small dyadic
 fractions) the closed form reproduces the hierarchical simulation exactly: same outputs at the
-same times, same states. With rounded floating point the driver tells a closed model only
-``time_last`` and ``ta`` or ``e``, not the time itself, and two things can then be one unit in the
-last place (ulp) off: a component time that no ``time_last + ta`` reaches (``time_until`` lands
-on the next float above), and an input time ``t`` when ``t - time_last`` was a rounding tie (two
-times give the same ``e``; the closed model takes ``time_last + e``). Such an event happens one ulp
-late or early, and may then fall apart from (or together with) an event the hierarchy has at the
-same instant (one ulp away). Exact equality with floats would need the simulator to pass the
-absolute time of each transition.
+same times, same states. With rounded floating point a driver tells a closed model only
+``time_last`` and ``ta`` or ``e``, not the time itself, and two times can then be a unit in the last
+place (ulp) off. An input time ``t`` whose ``t - time_last`` was a rounding tie (two times give the
+same ``e``) is taken as ``time_last + e`` and corrected at the next transition, when ``time_last``
+tells the true one: the components' schedules are then exact again, but elapsed times given at that
+input may be one ulp off. And a component time that no ``time_last + ta`` reaches (rare: the closed
+model's last transition must have a bit below that time's last place) is met one ulp late. Such a
+one-ulp event may fall apart from, or together with, another event. The closed model counts the
+events it could not place on the driver's time exactly (``ClosedModel.inexact_event_times``): when
+it reports none, the floating-point run equals the hierarchical one exactly.
 
 Parallel DEVS only. A transition of the closed model fires all its imminent components at once,
 with bags and confluent transitions: the Parallel DEVS closure. Under Classic DEVS semantics the
@@ -62,20 +66,27 @@ _COLLECTED = math.nan
 class ClosureState:
     """The total states of every component, on the clock of the closed model's driver.
 
-    ``clock`` is the driver's time of the closed model's last transition; component ``i`` has state
-    ``states[i]``, last event at ``time_last[i]`` and next event at ``time_next[i]``. Until
-    ``anchored``, ``clock`` is 0 and the times are offsets from the driver's start time (see the
-    module documentation). ``heap`` orders ``(time_next, i)`` for the imminent search.
+    ``clock`` is the driver's time of the closed model's last transition (``clock_guessed``: an input
+    time recovered from a rounding tie, to be corrected); component ``i`` has state ``states[i]``,
+    time advance ``sigma[i]``, last event at ``time_last[i]`` and next event at ``time_next[i]``.
+    Until ``anchored``, ``clock`` is 0 and the times are offsets from the driver's start time (see
+    the module documentation). ``heap`` orders ``(time_next, i)`` for the imminent search.
+    ``inexact`` counts the events whose time could not be the driver's exactly.
     """
 
-    __slots__ = ("clock", "anchored", "states", "time_last", "time_next", "heap", "version")
+    __slots__ = (
+        "clock", "clock_guessed", "anchored", "inexact", "states", "sigma", "time_last", "time_next", "heap", "version"
+    )
 
     def __init__(self, states: list[Any], time_next: list[float]) -> None:
         # The integer 0, which keeps the type of the times added to it (a float 0.0 would turn
         # Fraction times into floats).
         self.clock = 0
+        self.clock_guessed = False
         self.anchored = False
+        self.inexact = 0
         self.states = states
+        self.sigma = list(time_next)  # at the start, each time advance is its next time's offset
         self.time_last = [0] * len(states)
         self.time_next = time_next
         self.heap = [(tn, i) for i, tn in enumerate(time_next) if tn < INFINITY]
@@ -136,7 +147,10 @@ class ClosedModel(Atomic):
     def ta(self, s: ClosureState) -> float:
         if not s.heap:
             return INFINITY
-        return time_until(s.clock, s.heap[0][0])
+        time_next, i = s.heap[0]
+        if s.time_last[i] == s.clock:
+            return s.sigma[i]  # it moved with the closed model: its driver adds what the hierarchy adds
+        return time_until(s.clock, time_next)
 
     def output(self, s: ClosureState) -> Outputs:
         if not s.heap:
@@ -160,7 +174,8 @@ class ClosedModel(Atomic):
 
     def delta_ext(self, s: ClosureState, e: float, x: Inputs) -> ClosureState:
         time_last = self.time_last
-        return self._step(s, time_last, self._input_time(s, time_last, e), x)
+        input_time, exact = self._input_time(s, time_last, e)
+        return self._step(s, time_last, input_time, x, guessed=not exact)
 
     def delta_conf(self, s: ClosureState, x: Inputs) -> ClosureState:
         return self._step(s, self.time_last, None, x)
@@ -183,6 +198,12 @@ class ClosedModel(Atomic):
                 result[path + suffix] = state
         return result
 
+    def inexact_event_times(self) -> int:
+        """How many events, here and in closed components, could not be placed exactly at the time
+        the driver had (floating-point rounding, see the module documentation); 0 means this run
+        equals the hierarchical one exactly."""
+        return _inexact(self, self.state)
+
     def transition_counts(self) -> tuple[int, int, int, int]:
         """(internal, external, confluent, messages) of the innermost atomic models so far."""
         internal, external, confluent, messages = self._counts
@@ -198,45 +219,78 @@ class ClosedModel(Atomic):
         return internal, external, confluent, messages
 
     # -- the construction ---------------------------------------------------------------------------
-    def _step(self, s: ClosureState, time_last: float, input_time: float | None, x: Inputs | None) -> ClosureState:
-        """The transition its driver makes: external at ``input_time``, or (None) internal or
-        confluent at ``time_last + ta(s)``; ``time_last`` is the driver's time of the last one."""
-        # What the driver added to time_last to schedule this transition, before anchoring changes it.
+    def _step(
+        self, s: ClosureState, time_last: float, input_time: float | None, x: Inputs | None, *, guessed: bool = False
+    ) -> ClosureState:
+        """The transition its driver makes: external at ``input_time`` (``guessed``: recovered from a
+        rounding tie), or (None) internal or confluent at ``time_last + ta(s)``; ``time_last`` is the
+        driver's time of the closed model's previous transition."""
+        # What the driver added to time_last to schedule this transition, before anything changes.
         driver_time = time_last + self.ta(s) if input_time is None else input_time
         if not s.anchored:
             self._anchor(s, time_last)
-        elif s.clock != time_last and not abs(s.clock - time_last) <= math.ulp(time_last):
-            # One ulp apart: an input time recovered from a rounding tie (see _input_time).
-            raise SimulationError(
-                f"closed model {self.path!r}: its last transition was at {s.clock!r} but its simulator "
-                f"says {time_last!r}; a closed model's state belongs to one simulation"
-            )
+        elif s.clock != time_last:
+            if not (s.clock_guessed and abs(s.clock - time_last) <= math.ulp(time_last)):
+                raise SimulationError(
+                    f"closed model {self.path!r}: its last transition was at {s.clock!r} but its simulator "
+                    f"says {time_last!r}; a closed model's state belongs to one simulation"
+                )
+            self._correct_guess(s, time_last)
         if input_time is None:
-            self._advance(s, s.heap[0][0], x, imminent=True)
+            t = s.heap[0][0]
+            if t != driver_time:
+                s.inexact += 1  # time_until could not land on it
+            self._advance(s, t, x, imminent=True)
         else:
-            if s.heap and input_time >= s.heap[0][0]:
-                # Only when time_until could not land on a component's time (see the module
-                # documentation): the input comes just before it, as the driver has it.
-                input_time = math.nextafter(s.heap[0][0], -INFINITY)
-            self._advance(s, input_time, x, imminent=False)
+            t = input_time
+            if s.heap and t >= s.heap[0][0]:
+                # The driver has the input before the next component event, which it did not reach
+                # exactly: the input comes just before it, as the driver has it.
+                t = math.nextafter(s.heap[0][0], -INFINITY)
+                guessed = True
+            self._advance(s, t, x, imminent=False)
+            if guessed:
+                s.inexact += 1
+                for i, closed in enumerate(self._is_closed):
+                    if closed and s.time_last[i] == t:
+                        s.states[i].clock_guessed = True  # it took the same guess: it corrects it too
         s.clock = driver_time
+        s.clock_guessed = guessed
         return s
 
     @staticmethod
-    def _input_time(s: ClosureState, time_last: float, e: float) -> float:
-        """The time of an external transition ``e`` after ``time_last``: ``time_last + e``, unless
-        that time is not one the driver could have (its ``t - time_last`` is not ``e``, or it is not
-        before the driver's next internal event), then the neighbouring float that is."""
+    def _input_time(s: ClosureState, time_last: float, e: float) -> tuple[float, bool]:
+        """The time of an external transition ``e`` after ``time_last``, and whether it is sure: the
+        float ``t`` with ``t - time_last == e`` before the driver's next internal event, unless a
+        rounding tie makes two such floats (then ``time_last + e``, unsure)."""
         t = time_last + e
         if type(t) is not float:
-            return t  # exact arithmetic (Fraction, int): nothing to recover
+            return t, True  # exact arithmetic (Fraction, int): nothing to recover
         upper = time_last + (time_until(s.clock, s.heap[0][0]) if s.heap else INFINITY)
-        if t - time_last == e and t < upper:
-            return t
-        for candidate in (math.nextafter(t, -INFINITY), math.nextafter(t, INFINITY)):
-            if candidate - time_last == e and time_last <= candidate < upper:
-                return candidate
-        return min(t, math.nextafter(upper, -INFINITY))
+        candidates = [
+            candidate
+            for candidate in (math.nextafter(t, -INFINITY), t, math.nextafter(t, INFINITY))
+            if candidate - time_last == e and time_last <= candidate < upper
+        ]
+        if len(candidates) == 1:
+            return candidates[0], True
+        return (t if t in candidates or not candidates else candidates[0]), False
+
+    def _correct_guess(self, s: ClosureState, true_time: float) -> None:
+        """The driver's ``time_last`` tells the true time of the closed model's last transition, which
+        was a guessed input time: the components that moved then get their true times."""
+        guess, time_last, time_next, sigma = s.clock, s.time_last, s.time_next, s.sigma
+        for i, last in enumerate(time_last):
+            if last == guess:
+                time_last[i] = true_time
+                time_next[i] = true_time + sigma[i]
+                if time_next[i] < INFINITY:
+                    heapq.heappush(s.heap, (time_next[i], i))
+        heap = s.heap
+        while heap and time_next[heap[0][1]] != heap[0][0]:
+            heapq.heappop(heap)
+        s.clock = true_time
+        s.version += 1
 
     def _anchor(self, s: ClosureState, start: float) -> None:
         """Turn component times from offsets into times on the driver's clock, which starts at ``start``."""
@@ -335,11 +389,20 @@ class ClosedModel(Atomic):
         component = self.components[i]
         sigma = _checked_ta(component, new)
         s.states[i] = new
+        s.sigma[i] = sigma
         s.time_last[i] = t
         time_next = t + sigma
         s.time_next[i] = time_next
         if time_next < INFINITY:
             heapq.heappush(s.heap, (time_next, i))
+
+
+def _inexact(model: ClosedModel, s: ClosureState) -> int:
+    return s.inexact + sum(
+        _inexact(component, state)  # type: ignore[arg-type]
+        for component, closed, state in zip(model.components, model._is_closed, s.states)
+        if closed
+    )
 
 
 def _checked_ta(component: Atomic, state: Any) -> float:
