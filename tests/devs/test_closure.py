@@ -5,6 +5,7 @@ Hand-worked cases and regressions; the random models are in test_closure_propert
 
 from __future__ import annotations
 
+import math
 from fractions import Fraction
 from typing import Any
 
@@ -248,3 +249,41 @@ def test_a_closed_model_is_refused_under_classic_semantics() -> None:
     # hierarchy fires one at a time, so the closure does not preserve Classic semantics.
     with pytest.raises(SimulationError):
         Simulator(close(generator_and_relay(0.5)), semantics=Semantics.CLASSIC)
+
+
+def test_an_input_time_lost_to_a_rounding_tie_is_corrected() -> None:
+    # The closed model's last transition is at 0.2 (an input to `idle`); the next input is at 6/7, and
+    # 6/7 - 0.2 is a rounding tie: 0.2 + e gives 0.8571428571428572, not 6/7 = 0.857142857142857.
+    # The relay, scheduled 1/7 after the input, is due at 6/7 + 1/7 == 1.0 in the hierarchy, with the
+    # third input: one confluent transition. Had the closed model kept its guess, the relay would be
+    # due at 1.0000000000000002 and the confluent transition would fall apart in two.
+    assert 0.2 + (6 / 7 - 0.2) != 6 / 7 and 6 / 7 + 1 / 7 == 1.0  # the premises, in this float arithmetic
+
+    def build() -> Coupled:
+        top = Coupled("top")
+        top.add_in_port("a")
+        top.add_in_port("b")
+        top.add_out_port("out")
+        idle = top.add_component(Recorder("idle"))
+        relay = top.add_component(Recorder("relay", delay=1 / 7))
+        top.connect(top, "a", idle, "in")
+        top.connect(top, "b", relay, "in")
+        top.connect(relay, "out", top, "out")
+        return top
+
+    runs = []
+    for model in (build(), close(build())):
+        sim = Simulator(model)
+        for port, value, time in (("a", 0, 0.2), ("b", 1, 6 / 7), ("b", 2, 1.0)):
+            sim.inject(port, value, time)
+        sim.run()
+        coupled = model.coupled if isinstance(model, ClosedModel) else model
+        relay = coupled.component("relay")
+        assert isinstance(relay, Recorder)
+        runs.append(([(event.time, event.value) for event in sim.outputs], relay.log))
+    (hierarchy_outputs, hierarchy_log), (closed_outputs, closed_log) = runs
+    assert closed_outputs == hierarchy_outputs == [(1.0, 1), (1.0 + 1 / 7, 2)]
+    assert closed_log[1] == hierarchy_log[1] == (0.0, [2])  # the relay's confluent transition at 1.0
+    # The elapsed time given at the guessed instant may be one ulp off (see the closure module).
+    assert closed_log[0][1] == hierarchy_log[0][1] == [1]
+    assert closed_log[0][0] == pytest.approx(hierarchy_log[0][0], rel=0, abs=math.ulp(1.0))

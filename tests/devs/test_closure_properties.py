@@ -10,31 +10,35 @@ external input never refills, so a run has at most ``sum(budgets)`` internal eve
 ``sum(budgets) + len(inputs)`` steps, whatever Hypothesis draws (``simulate`` runs with that step
 limit plus one and asserts the limit was not reached, so a wrong closure fails rather than hangs).
 
-Properties, and the wrong changes of ``closure.py`` each one catches (the ones marked [checked] were
-applied by hand, the tests run and seen to fail, and the change reverted):
+Properties, and the wrong changes of ``closure.py`` each one catches. Each change marked [checked]
+was applied to a copy of closure.py, the tests run, seen to fail, and the change reverted.
 
 1. ``test_closed_form_agrees_with_hierarchical_simulation`` (floats, start times from 0 to 1e4):
    outputs as multisets at equal times (one ulp of the time apart counts as equal, see the closure
-   module on rounding), states, and transition counts agree. Catches:
-   - keeping the closed model's own clock from 0 instead of anchoring it to the simulator's start
-     (``_anchor`` shifting by 0) [checked: fails on the first example with a start time not 0];
-   - taking ``e = t - time_last`` of the closed clock for the components (``time_last[j] = 0`` kept
-     after anchoring): elapsed times in the states differ [checked];
-   - dropping confluent transitions (an imminent component with input takes ``delta_int`` and its
-     input is lost) [checked: the confluent counts and the received sums differ];
+   module on rounding), states, and transition counts agree; and exactly when the closed model
+   reports no inexact event. Catches:
+   - components' elapsed times taken on the closed model's own clock from 0, not the simulator's
+     (``_anchor`` keeping ``time_last = 0``) [checked];
+   - no anchoring at all: component times on a clock from 0 (``_anchor(s, 0)``) [checked];
+   - dropping confluent transitions (an imminent component with input takes ``delta_int``, its
+     input lost) [checked];
    - routing EIC input only to the first receiver of a port [checked];
-   - firing only the first imminent component (Classic-like), or touching components with nothing
-     to do (an external transition with an empty bag): counts differ;
-   - ``ta`` as ``next - clock`` instead of ``time_until(clock, next)``: events one ulp off that the
-     hierarchy has together with an input fall apart (a confluent becomes internal + external).
+   - firing only the first imminent component, Classic-like (the others are lost) [checked].
 2. ``test_closed_form_is_exact_with_fraction_times``: with ``fractions.Fraction`` times (exact
-   arithmetic), outputs with their times, states and counts are equal exactly, not within a ulp.
-   Catches any time computed in another order or type than the hierarchy's (a float ``0.0`` origin
-   turns every time into a float) [checked: a float origin fails it], and the anchoring mutations above.
+   arithmetic), outputs with their times, states and counts are equal exactly. Catches all of the
+   above [checked], and ``ta`` computed from a float clock instead of the moving component's own
+   time advance (``ta`` without its first rule: Fraction times turn into floats) [checked].
 3. ``test_closing_models_that_contain_closed_models``: closing inner coupled models, and then the
-   whole, changes nothing. Catches a closed component driven through ``delta_ext`` with ``e`` on
-   its own clock instead of ``_step`` with the outer clock, and inner closures not anchored at the
-   outer start (nested closures then run from 0).
+   whole, changes nothing. Catches, besides the above, a closed component driven through
+   ``delta_ext`` with ``e`` (reading its own ``time_last``, which no simulator sets) instead of
+   ``_step`` with the outer closed model's times [checked].
+
+In test_closure.py, the regression tests catch delivering an empty bag as an event [checked] and
+keeping a guessed input time uncorrected [checked] (``..._rounding_tie_is_corrected``).
+Not caught, and equivalent here: ``ta`` as ``next - clock`` instead of ``time_until(clock, next)``.
+Both land ``clock + ta`` on ``next`` whenever a float sum can; where none can, the first lands one
+ulp early, ``time_until`` one ulp late, both within the tolerance. ``time_until`` is kept so that the
+simulator never runs ahead of a component (an early landing could make an elapsed time negative).
 
 Empty bags are not generated here: until the simulator's own fix, the hierarchy (the oracle) still
 treats an empty bag as an event. ``test_closure.py`` checks them against Parallel DEVS directly.

@@ -79,15 +79,13 @@ class ClosureState:
     )
 
     def __init__(self, states: list[Any], time_next: list[float]) -> None:
-        # The integer 0, which keeps the type of the times added to it (a float 0.0 would turn
-        # Fraction times into floats).
-        self.clock = 0
+        self.clock = 0.0
         self.clock_guessed = False
         self.anchored = False
         self.inexact = 0
         self.states = states
         self.sigma = list(time_next)  # at the start, each time advance is its next time's offset
-        self.time_last = [0] * len(states)
+        self.time_last = [0.0] * len(states)
         self.time_next = time_next
         self.heap = [(tn, i) for i, tn in enumerate(time_next) if tn < INFINITY]
         heapq.heapify(self.heap)
@@ -237,6 +235,11 @@ class ClosedModel(Atomic):
                 )
             self._correct_guess(s, time_last)
         if input_time is None:
+            if not s.heap:
+                raise SimulationError(
+                    f"closed model {self.path!r}: an internal transition at {driver_time!r}, but none of its "
+                    "components has an event (ta was infinite): its simulator fired it twice"
+                )
             t = s.heap[0][0]
             if t != driver_time:
                 s.inexact += 1  # time_until could not land on it
@@ -258,15 +261,14 @@ class ClosedModel(Atomic):
         s.clock_guessed = guessed
         return s
 
-    @staticmethod
-    def _input_time(s: ClosureState, time_last: float, e: float) -> tuple[float, bool]:
+    def _input_time(self, s: ClosureState, time_last: float, e: float) -> tuple[float, bool]:
         """The time of an external transition ``e`` after ``time_last``, and whether it is sure: the
         float ``t`` with ``t - time_last == e`` before the driver's next internal event, unless a
         rounding tie makes two such floats (then ``time_last + e``, unsure)."""
         t = time_last + e
         if type(t) is not float:
             return t, True  # exact arithmetic (Fraction, int): nothing to recover
-        upper = time_last + (time_until(s.clock, s.heap[0][0]) if s.heap else INFINITY)
+        upper = time_last + self.ta(s)  # the driver's next internal event, after this input
         candidates = [
             candidate
             for candidate in (math.nextafter(t, -INFINITY), t, math.nextafter(t, INFINITY))
