@@ -96,3 +96,15 @@ FAHRENHEIT_AT_ZERO_CELSIUS = 32.0
 def fahrenheit_to_celsius(fahrenheit: ArrayLike) -> NDArray[np.float64]:
     """A temperature in degrees Fahrenheit to degrees Celsius."""
     return (np.asarray(fahrenheit, dtype=float) - FAHRENHEIT_AT_ZERO_CELSIUS) / FAHRENHEIT_PER_CELSIUS
+
+
+def celsius_to_fahrenheit(celsius: ArrayLike) -> NDArray[np.float64]:
+    """A temperature in degrees Celsius to degrees Fahrenheit."""
+    return np.asarray(celsius, dtype=float) * FAHRENHEIT_PER_CELSIUS + FAHRENHEIT_AT_ZERO_CELSIUS
+
+
+# --- Dead fuel moisture conditioning (fire.dead_fuel_moisture) ---
+# Nelson's (2000) stick model works in centimetres, grams, calories and hours.
+M_PER_CM = 0.01
+# Elevation differences in Rothermel et al.'s (1986) lapse rates are per 1000 ft.
+M_PER_KILOFOOT = 1000.0 * M_PER_FT
