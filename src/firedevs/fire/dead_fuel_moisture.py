@@ -493,7 +493,7 @@ class _NelsonStickModel:
         runs it so and so does this model, holding the weather at `after` in that last sub-step."""
         s, st = self.stick, self.state
         dt = s.moisture_step_h
-        rain_cm = after.rain_cm / math.pi  # Nelson's rain per observation, divided by pi
+        rain_cm = after.rain_cm / math.pi  # Nelson's rain per observation is divided by pi
         if rain_cm > 0.00001 and st.rain_before_cm < 0.00001:
             runoff = s.first_rain_runoff * (1.0 - math.exp(-100.0 * rain_cm))
             if after.relative_humidity < before.relative_humidity:
@@ -511,14 +511,16 @@ class _NelsonStickModel:
                 before.air_temperature_c + (after.air_temperature_c - before.air_temperature_c) * f,
                 before.relative_humidity + (after.relative_humidity - before.relative_humidity) * f,
                 before.solar_radiation_w_m2 + (after.solar_radiation_w_m2 - before.solar_radiation_w_m2) * f,
-                rain_cm,
+                after.rain_cm,
             )
-            self._sub_step(weather, rain_gain)
+            self._sub_step(weather, rain_cm, rain_gain)
             if next_diffusivity_h - elapsed_h < 0.5 * dt:
                 self._update_diffusivity()
                 next_diffusivity_h += s.diffusivity_step_h
 
-    def _sub_step(self, weather: StickWeather, rain_gain: float) -> None:
+    def _sub_step(self, weather: StickWeather, rain_over_pi_cm: float, rain_gain: float) -> None:
+        """One moisture sub-step: `rain_over_pi_cm` is the step's rain divided by pi (Nelson's measure of a
+        rainstorm), `rain_gain` the surface moisture a rainy sub-step adds (g/g)."""
         s, st = self.stick, self.state
         dt, dx, x = s.moisture_step_h, self.node_spacing_cm, self.radius_of_node_cm
         t, w, sat = st.temperature_c, st.moisture, st.saturation
@@ -547,10 +549,10 @@ class _NelsonStickModel:
 
         # The surface moisture: rain, evaporation or condensation of free water, or bound water exchange.
         stagnant = False
-        if weather.rain_cm > 0.0:
+        if rain_over_pi_cm > 0.0:
             t[0] = dry_c
             st.surface_humidity = SATURATION_SURFACE_HUMIDITY
-            if weather.rain_cm >= s.storm_transition_cm:
+            if rain_over_pi_cm >= s.storm_transition_cm:
                 st.water_film = s.water_film
                 w[0] = s.max_rain_moisture
             else:
