@@ -12,7 +12,9 @@ from firedevs.devs._model import (
     Inputs,
     Model,
     Outputs,
+    claim,
     iter_atomics,
+    iter_models,
     time_until,
 )
 from firedevs.devs._ports import Direction, InPort, OutPort, Port
@@ -49,7 +51,9 @@ __all__ = [
     "TraceKind",
     "TraceRecord",
     "TraceRecorder",
+    "claim",
     "close",
     "iter_atomics",
+    "iter_models",
     "time_until",
 ]

@@ -12,10 +12,11 @@ from __future__ import annotations
 
 import enum
 import math
-from collections.abc import Iterator, Mapping, Sequence
+import weakref
+from collections.abc import Iterable, Iterator, Mapping, Sequence
 from typing import Any, NamedTuple
 
-from firedevs.devs._ports import ArrayPort, Direction, Port
+from firedevs.devs._ports import ArrayPort, Direction, Port, type_name
 from firedevs.errors import CouplingError, ModelError
 
 INFINITY = math.inf
@@ -77,7 +78,8 @@ def _collect_class_ports(cls: type) -> tuple[tuple[Port, ...], tuple[Port, ...]]
 class Model:
     """What atomic and coupled models share: a name, a parent, ports and outgoing couplings."""
 
-    __slots__ = ("name", "parent", "_in_ports", "_out_ports", "_out_links")
+    # ``_claim``: a weak reference to the simulator (or other holder) that uses the model, see claim().
+    __slots__ = ("name", "parent", "_in_ports", "_out_ports", "_out_links", "_claim")
 
     _class_in_ports: tuple[Port, ...] = ()
     _class_out_ports: tuple[Port, ...] = ()
@@ -93,6 +95,7 @@ class Model:
             raise ModelError(f"a model name must be a non-empty string, got {name!r}")
         self.name = name
         self.parent: Coupled | None = None
+        self._claim: weakref.ref[Any] | None = None
         cls = type(self)
         self._in_ports = cls._class_in_ports
         self._out_ports = cls._class_out_ports
@@ -125,6 +128,8 @@ class Model:
         return self._add_port_array(Direction.OUT, prefix, count, value_type)
 
     def _add_port_array(self, direction: Direction, prefix: str, count: int, value_type: type | None) -> tuple[Port, ...]:
+        if self._claim is not None:  # used by a simulator
+            self._changing(f"add {direction.value}put ports {prefix}...")
         if not isinstance(prefix, str) or not prefix or prefix[-1].isdigit():
             raise ModelError(f"model {self.name!r}: a port array prefix must be a name not ending in a digit")
         existing = self._in_ports if direction is Direction.IN else self._out_ports
@@ -146,6 +151,8 @@ class Model:
         return tuple(added)
 
     def _add_port(self, direction: Direction, name: str, value_type: type | None) -> Port:
+        if self._claim is not None:  # used by a simulator
+            self._changing(f"add an {direction.value}put port {name!r}")
         if not isinstance(name, str) or not name:
             raise ModelError(f"model {self.name!r}: a port name must be a non-empty string")
         existing = self._in_ports if direction is Direction.IN else self._out_ports
@@ -164,6 +171,12 @@ class Model:
 
     def _on_in_ports_added(self, count: int) -> None:
         """Hook for coupled models, which keep EIC per input port."""
+
+    def _changing(self, change: str) -> None:
+        """Tell the holder of this model (see ``claim``), if it is alive, that its structure changes."""
+        holder = None if self._claim is None else self._claim()
+        if holder is not None:
+            holder._claim_lost(self, f"{change} to model {self.path!r}")
 
     def in_port(self, name: str) -> Port:
         """The input port called ``name``."""
@@ -216,8 +229,12 @@ class Atomic(Model):
     - ``output(s)``: the output bags (port -> list or tuple of values) just before ``delta_int``.
 
     A model with no output ports may also define ``internal_run`` (see ``docs/kernel.md``).
-    Declare ``__slots__`` in subclasses that are instantiated by the million.
+    Declare ``__slots__`` in subclasses that are instantiated by the million. A class whose
+    behaviour needs Parallel DEVS (bags of simultaneous inputs, confluent transitions) sets
+    ``requires_parallel_semantics = True``, and the simulator refuses it under Classic DEVS.
     """
+
+    requires_parallel_semantics: bool = False
 
     __slots__ = ("state", "_tl", "_tn", "_rank", "_routes")
 
@@ -309,6 +326,8 @@ class Coupled(Model):
     # -- components ----------------------------------------------------------------------------
     def add_component(self, model: Model) -> Model:
         """Add ``model`` as a component; returns it."""
+        if self._claim is not None:  # used by a simulator
+            self._changing(f"add a component {getattr(model, 'name', model)!r}")
         if not isinstance(model, Model):
             raise ModelError(f"coupled model {self.name!r}: {model!r} is not a DEVS model")
         if model.parent is not None:
@@ -341,6 +360,8 @@ class Coupled(Model):
 
     def set_priority(self, names: Sequence[str]) -> None:
         """Select: the priority of components among simultaneous events, highest first."""
+        if self._claim is not None:  # used by a simulator
+            self._changing("change the priority of components")
         if sorted(names) != sorted(self._components) or len(set(names)) != len(names):
             raise ModelError(
                 f"coupled model {self.name!r}: the priority must name each component once, "
@@ -352,6 +373,8 @@ class Coupled(Model):
     def connect(self, src: Model | str, src_port: Port | str, dst: Model | str, dst_port: Port | str) -> None:
         """Couple ``src.src_port`` to ``dst.dst_port``; ``self`` as ``src`` makes an EIC,
         ``self`` as ``dst`` an EOC, two components an IC. Models and ports may be given by name."""
+        if self._claim is not None:  # used by a simulator
+            self._changing("add a coupling")
         src_model = self._member(src)
         dst_model = self._member(dst)
         from_self, to_self = src_model is self, dst_model is self
@@ -365,8 +388,8 @@ class Coupled(Model):
             raise CouplingError(f"{where}: a component may not be coupled to itself")
         if sp.value_type is not None and dp.value_type is not None and not issubclass(sp.value_type, dp.value_type):
             raise CouplingError(
-                f"{where}: type mismatch, {sp.value_type.__name__} values cannot enter a port "
-                f"of type {dp.value_type.__name__}"
+                f"{where}: type mismatch, {type_name(sp.value_type)} values cannot enter a port "
+                f"of type {type_name(dp.value_type)}"
             )
         self._add_link(self if from_self else src_model, from_self, sp.index, dst_model, dp, where)
 
@@ -463,3 +486,37 @@ def iter_atomics(model: Model) -> Iterator[Atomic]:
             stack.extend(reversed(current._components.values()))
         else:
             raise ModelError(f"{current!r} is neither an atomic nor a coupled model")
+
+
+def iter_models(model: Model) -> Iterator[Model]:
+    """Every model in the hierarchy of ``model``, itself first, depth first in Select order."""
+    stack = [model]
+    while stack:
+        current = stack.pop()
+        if isinstance(current, Coupled):
+            stack.extend(reversed(current._components.values()))
+        elif not isinstance(current, Atomic):
+            raise ModelError(f"{current!r} is neither an atomic nor a coupled model")
+        yield current
+
+
+def claim(holder: Any, models: Iterable[Model]) -> None:
+    """Make ``holder`` (a simulator, or anything that keeps run state on ``models``) their user.
+
+    A model has one user at a time, held by a weak reference (a user that is gone holds nothing).
+    The previous live user of each model, and later the user of a model whose structure changes
+    (a component, coupling, port or priority added or changed), is told by a call of its
+    ``_claim_lost(model, reason)``, once per model: it may raise to refuse (a running simulator
+    does), else it must stop using its models. ``holder`` must support weak references.
+    """
+    models = list(models)
+    reference = weakref.ref(holder)
+    previous: dict[int, tuple[Any, Model]] = {}
+    for model in models:
+        user = None if model._claim is None else model._claim()
+        if user is not None and user is not holder:
+            previous.setdefault(id(user), (user, model))
+    for user, model in previous.values():
+        user._claim_lost(model, f"use model {model.path!r} in {type(holder).__name__} {holder!r}")
+    for model in models:
+        model._claim = reference

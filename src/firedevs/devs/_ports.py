@@ -3,7 +3,11 @@
 from __future__ import annotations
 
 import enum
+import types
+import typing
 from typing import Any
+
+from firedevs.errors import ModelError
 
 
 class Direction(enum.Enum):
@@ -24,9 +28,9 @@ class Port:
 
     __slots__ = ("name", "value_type", "direction", "index", "owner")
 
-    def __init__(self, direction: Direction, value_type: type | None = None, name: str = "") -> None:
+    def __init__(self, direction: Direction, value_type: Any = None, name: str = "") -> None:
         self.direction = direction
-        self.value_type = value_type
+        self.value_type = checkable_type(value_type, name)
         self.name = name
         self.index = -1
         # The class that declared the port, or the model instance that added it.
@@ -46,8 +50,31 @@ class Port:
 
     def __repr__(self) -> str:
         kind = "InPort" if self.is_input else "OutPort"
-        type_name = "" if self.value_type is None else self.value_type.__name__
-        return f"{kind}({self.name!r}{', ' + type_name if type_name else ''})"
+        shown = "" if self.value_type is None else type_name(self.value_type)
+        return f"{kind}({self.name!r}{', ' + shown if shown else ''})"
+
+
+def checkable_type(value_type: Any, port_name: str = "") -> type | None:
+    """The class a port's values are checked against: ``value_type`` itself, or the origin of a
+    generic alias (``list[int]`` is checked as ``list``: its parameters are not checked), or None
+    (no check) for ``typing.Any``."""
+    if value_type is typing.Any:
+        return None
+    if value_type is None or isinstance(value_type, type) and not isinstance(value_type, types.GenericAlias):
+        return value_type
+    origin = typing.get_origin(value_type)
+    if isinstance(origin, type) and origin is not types.UnionType:
+        return origin
+    where = f"port {port_name!r}: " if port_name else "port: "
+    raise ModelError(
+        f"{where}value type {value_type!r} cannot be checked with isinstance; give a class "
+        "(a generic alias such as list[int] is checked by its origin, list)"
+    )
+
+
+def type_name(value_type: type) -> str:
+    """How error messages name a port's type."""
+    return getattr(value_type, "__qualname__", None) or repr(value_type)
 
 
 def InPort(value_type: type | None = None, name: str = "") -> Port:  # noqa: N802 - reads as a type

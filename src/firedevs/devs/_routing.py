@@ -14,7 +14,7 @@ from collections.abc import Iterator
 from typing import Any
 
 from firedevs.devs._model import Atomic, Coupled, Model, _pairs
-from firedevs.devs._ports import Port
+from firedevs.devs._ports import Port, type_name
 from firedevs.errors import CouplingError
 
 #: The destination "model" of a route that leaves the root model.
@@ -116,6 +116,48 @@ class RouteTable:
     def root_input_routes(self) -> tuple[tuple[Any, ...], ...]:
         """The routes of each input port of the root, by port index."""
         return tuple(self.from_input(self.root, port) for port in self.root._in_ports)
+
+    def route_types(self, source: Model, port: Port, *, from_output: bool = True) -> Iterator[tuple[type | None, str]]:
+        """For each way from ``source``'s ``port`` (an output port of an atomic model, or an
+        input port of the root) to an atomic input port or out of the root: the class its values
+        must be instances of (None: any), and the way, shown as its ports.
+
+        Every typed port on the way must take the values of every typed port before it: a
+        ``CouplingError`` names the first way where one does not. The class is then that of the
+        way's first typed port, the narrowest. This walks every way one by one (a check for
+        ``check_types``, not for the speed of building).
+        """
+        stack: list[tuple[Model, Port, bool, tuple[tuple[Model, Port], ...]]] = [
+            (source, port, from_output, ((source, port),))
+        ]
+        while stack:
+            model, at, leaving, way = stack.pop()
+            if leaving and model is self.root:
+                yield _narrowest(way), _show(way)
+                continue
+            links = model._out_links[at.index] if leaving else model._in_links[at.index]  # type: ignore[attr-defined]
+            for dst, dst_port in _pairs(links):
+                step = way + ((dst, dst_port),)
+                if leaving and dst is model.parent:
+                    stack.append((dst, dst_port, True, step))
+                elif isinstance(dst, Atomic):
+                    yield _narrowest(step), _show(step)
+                else:
+                    stack.append((dst, dst_port, False, step))
+
+
+def _show(way: tuple[tuple[Model, Port], ...]) -> str:
+    return " -> ".join(f"{model.path}.{port.name}" for model, port in way)
+
+
+def _narrowest(way: tuple[tuple[Model, Port], ...]) -> type | None:
+    typed = [port.value_type for _, port in way if port.value_type is not None]
+    for before, after in zip(typed, typed[1:]):
+        if not issubclass(before, after):
+            raise CouplingError(
+                f"route {_show(way)}: {type_name(before)} values cannot enter a port of type {type_name(after)}"
+            )
+    return typed[0] if typed else None
 
 
 def _check_unique(links: tuple[Any, ...] | list[Any], model: Model, port: Port) -> None:

@@ -17,8 +17,8 @@ import math
 from collections.abc import Callable
 from typing import Any, NamedTuple
 
-from firedevs.devs._model import INFINITY, Atomic, Model, iter_atomics
-from firedevs.devs._ports import Port
+from firedevs.devs._model import INFINITY, Atomic, Model, claim, iter_models
+from firedevs.devs._ports import Port, type_name
 from firedevs.devs._routing import OUTSIDE, RouteTable
 from firedevs.errors import ModelError, SimulationError
 
@@ -83,13 +83,71 @@ class SimulationStats:
 
 
 
+#: A model's ``_tn`` while it is taken from the heap for the step at hand. No heap entry has this
+#: time (every scheduled time is finite), so an entry of a collected model always reads as stale.
+_COLLECTED = -INFINITY
+
+#: Steps at one instant past which a run is taken for a zero-time loop (no sane model gets near).
+DEFAULT_MAX_STEPS_PER_INSTANT = 1_000_000
+
+
+class _Given:
+    """States already known to ``_transition``: at the start, or after ``internal_run`` ran
+    ``count`` internal transitions from ``start``."""
+
+    __slots__ = ("count", "start")
+
+    def __init__(self, count: int = 0, start: float = 0.0) -> None:
+        self.count = count
+        self.start = start
+
+
+_AT_START = _Given()
+
+
+class _Bag(list):  # type: ignore[type-arg]
+    """A bag the simulator made by merging several senders' values: its own, so it may grow."""
+
+    __slots__ = ()
+
+
+class _RootInputs:
+    """The values injected at one time, sent into the root's input ports as if by a component:
+    the step gathers them with the same code as the outputs of the imminent models."""
+
+    __slots__ = ("state", "_out_ports", "_routes", "path")
+
+    def __init__(self, root: Model, routes: tuple[tuple[Any, ...], ...]) -> None:
+        self.state: dict[Port, list[Any]] = {}
+        self._out_ports = root._in_ports
+        self._routes = routes
+        self.path = root.name
+
+    def output(self, bags: dict[Port, list[Any]]) -> dict[Port, list[Any]]:
+        return bags
+
+
 class Simulator:
     """Simulates ``model`` (atomic or coupled, any depth) from ``start_time``.
 
     ``run(until=t)`` processes every event at a time <= t; ``run()`` runs until no event remains
-    (the model is passive); ``run(max_steps=n)`` stops after n steps. Calls may be repeated to go on.
-    ``tracer``, if given, receives a ``TraceRecord`` for each output and transition.
-    ``check_types`` checks every output value against its port's type.
+    (the model is passive); ``run(max_steps=n)`` stops after n steps, ``run(stop=predicate)``
+    before the first step at which ``predicate(simulator)`` is true. Calls may be repeated to go on.
+
+    - ``tracer``, if given, receives a ``TraceRecord`` for each output and transition;
+    - ``check_types`` checks every resolved route's port types once, and every value against the
+      types of the ports it travels through;
+    - ``output_sink``, if given, receives each ``OutputEvent`` leaving the root model, and
+      ``outputs`` stays empty; otherwise they are kept in ``outputs``, at most ``max_outputs`` of
+      them (a run that would keep more stops with ``SimulationError``);
+    - ``max_steps_per_instant`` bounds the steps at one time: a zero-time loop raises
+      ``SimulationError`` naming its models instead of running for ever.
+
+    The simulator keeps its run state (last and next times, ranks, routes) on the models, and the
+    models' states in their ``state``: a model belongs to one simulator at a time. Building a
+    simulator on a model another one uses (or changing the structure of a model a simulator uses)
+    ends that other simulator, which then refuses to go on; so does an exception escaping a
+    model's function during a step. See "Run state, limits and errors" in ``docs/kernel.md``.
     """
 
     def __init__(
@@ -100,55 +158,99 @@ class Simulator:
         tracer: Callable[[TraceRecord], None] | None = None,
         check_types: bool = False,
         start_time: float = 0.0,
+        output_sink: Callable[[OutputEvent], None] | None = None,
+        max_outputs: int | None = None,
+        max_steps_per_instant: int = DEFAULT_MAX_STEPS_PER_INSTANT,
     ) -> None:
         if not isinstance(model, Model):
             raise ModelError(f"cannot simulate {model!r}: it is not a DEVS model")
+        if not isinstance(semantics, Semantics):
+            raise SimulationError(f"semantics must be a Semantics, got {semantics!r}")
         if not math.isfinite(start_time):
             raise SimulationError(f"start_time must be finite, got {start_time!r}")
+        for name, bound in (("max_outputs", max_outputs), ("max_steps_per_instant", max_steps_per_instant)):
+            if bound is not None and (not isinstance(bound, int) or isinstance(bound, bool) or bound < 1):
+                raise SimulationError(f"{name} must be an integer >= 1, got {bound!r}")
+        if output_sink is not None and max_outputs is not None:
+            raise SimulationError("max_outputs bounds the collected outputs: it has no use with an output_sink")
         self.model = model
         self.semantics = semantics
         self.tracer = tracer
         self.check_types = check_types
         self.time = start_time
         self.outputs: list[OutputEvent] = []
+        self.output_sink = output_sink
+        self.max_outputs = max_outputs
+        self.max_steps_per_instant = max_steps_per_instant
         self._micro_step = 0
         self._last_step_time = -INFINITY
         self._internal = self._external = self._confluent = self._messages = self._steps = 0
         self._inputs: list[tuple[float, int, Port, Any]] = []
         self._input_seq = 0
+        self._running = False
+        #: Why the simulator may not go on (and the exception that ended it, if one did).
+        self._halted: str | None = None
+        self._failure: BaseException | None = None
+
+        models = list(iter_models(model))
+        self._atomics = [m for m in models if isinstance(m, Atomic)]
+        if semantics is Semantics.CLASSIC:
+            for atomic in self._atomics:
+                if type(atomic).requires_parallel_semantics:
+                    raise SimulationError(
+                        f"model {atomic.path!r} ({type(atomic).__name__}) requires Parallel DEVS semantics: "
+                        "it cannot be simulated under Semantics.CLASSIC"
+                    )
+        claim(self, models)
         routes = RouteTable(model)
-        self._atomics = list(iter_atomics(model))
-        self._batchers: set[Atomic] = set()
-        heap = []
         with routes.resolving():
             for atomic in self._atomics:
                 atomic._routes = routes.atomic_routes(atomic)
-            self._root_in_routes = routes.root_input_routes()
+            self._root_inputs = _RootInputs(model, routes.root_input_routes())
+        #: With check_types: for each (sender, output port index), the types its values must have.
+        self._value_types: dict[tuple[int, int], tuple[tuple[type, str], ...]] = {}
+        if check_types:
+            self._resolve_route_types(routes)
+        # Output-free models that can run their own internal events in one call (Parallel only:
+        # Classic DEVS interleaves every event with the others' by Select).
+        self._batchers: set[Atomic] = set()
+        if semantics is Semantics.PARALLEL:
+            self._batchers = {
+                atomic for atomic in self._atomics
+                if getattr(type(atomic), "internal_run", None) is not None and not atomic._out_ports
+            }
+        self._heap: list[tuple[float, int, Atomic]] = []
+        # Live entries are at most one per atomic model: past this many, stale ones are dropped.
+        self._heap_bound = 2 * len(self._atomics) + 64
         for rank, atomic in enumerate(self._atomics):
             atomic._rank = rank
-            atomic._tl = start_time
-            if getattr(type(atomic), "internal_run", None) is not None and not atomic._out_ports:
-                self._batchers.add(atomic)
-            time_next = start_time + self._time_advance(atomic, atomic.state)
-            if time_next < INFINITY:
-                atomic._tn = time_next
-                heap.append((time_next, rank, atomic))
-            else:
-                atomic._tn = INFINITY  # one shared float for every passive model
-        heapq.heapify(heap)
-        self._heap = heap
+            atomic._tn = _COLLECTED
+        # Pushed in rank order at one time, the entries form a heap as they come.
+        self._transition(dict.fromkeys(self._atomics), start_time, _AT_START)
 
     # -- public API ------------------------------------------------------------------------------
     def inject(self, port: Port | str, value: Any, time: float) -> None:
-        """Schedule ``value`` to enter the root model's input ``port`` at ``time``."""
+        """Schedule ``value`` to enter the root model's input ``port`` at ``time``.
+
+        Values injected for one time form one bag with the outputs of that time. ``time`` must
+        not be before the simulator's time, nor the time of a step already run: that instant's
+        transitions are done, and the value cannot join its bag.
+        """
+        self._check_not_halted()
         if isinstance(port, str):
             port = self.model.in_port(port)
         elif not (isinstance(port, Port) and port.is_input and self.model.owns(port)):
             raise SimulationError(f"{port!r} is not an input port of the root model {self.model.name!r}")
         if not (math.isfinite(time) and time >= self.time):
             raise SimulationError(f"input at time {time!r} on {port.name!r}: the simulation is already at {self.time}")
-        if self.check_types and not port.accepts(value):
-            raise SimulationError(f"input {value!r} on {port.name!r}: expected {port.value_type}")
+        if time == self._last_step_time:
+            raise SimulationError(
+                f"input at time {time!r} on {port.name!r}: the instant {time} has already been simulated "
+                f"({self._micro_step + 1} step(s)), so the value cannot join its bag; inject it before "
+                "running to that time, or at a later time"
+            )
+        if self.check_types:
+            self._check_values(self._root_inputs, port, (value,))
         heapq.heappush(self._inputs, (time, self._input_seq, port, value))
         self._input_seq += 1
 
@@ -163,30 +265,100 @@ class Simulator:
         """Time of the next event (internal or injected input), infinity when none remains."""
         return min(self._next_model_time(), self._inputs[0][0] if self._inputs else INFINITY)
 
-    def run(self, until: float = INFINITY, *, max_steps: int | None = None) -> SimulationStats:
-        """Process every event at a time <= ``until`` (at most ``max_steps`` steps)."""
+    def run(
+        self,
+        until: float = INFINITY,
+        *,
+        max_steps: int | None = None,
+        stop: Callable[[Simulator], bool] | None = None,
+    ) -> SimulationStats:
+        """Process every event at a time <= ``until``, at most ``max_steps`` steps, stopping before
+        a step if ``stop(self)`` is true. Only when it stops at ``until`` (every event up to it
+        done) does the clock move to ``until``."""
+        self._check_may_go_on()
         if until != until:
             raise SimulationError("until must be a time, got NaN")
         steps_left = math.inf if max_steps is None else max_steps
         step = self._step_parallel if self.semantics is Semantics.PARALLEL else self._step_classic
-        while steps_left > 0:
-            t = self.time_next
-            if t > until or t == INFINITY:
-                break
-            if t == self._last_step_time:
-                self._micro_step += 1
+        self._running = True
+        try:
+            while steps_left > 0:
+                t = self.time_next
+                if t > until or t == INFINITY:
+                    break
+                if stop is not None and stop(self):
+                    return self.stats
+                if t == self._last_step_time:
+                    self._micro_step += 1
+                    if self._micro_step >= self.max_steps_per_instant:
+                        self._zero_time_loop(t)
+                else:
+                    self._micro_step = 0
+                    self._last_step_time = t
+                self.time = t
+                step(t, until)
+                self._steps += 1
+                steps_left -= 1
+                if len(self._heap) > self._heap_bound:
+                    self._compact_heap()
             else:
-                self._micro_step = 0
-                self._last_step_time = t
-            self.time = t
-            step(t, until)
-            self._steps += 1
-            steps_left -= 1
-        else:
-            return self.stats
+                return self.stats
+        except BaseException as error:
+            # The step may have stopped between two models' transitions: nothing consistent
+            # is left to go on from.
+            self._halted = f"{type(error).__name__} at time {self.time} (step {self._micro_step}): {error}"
+            self._failure = error
+            raise
+        finally:
+            self._running = False
         if until < INFINITY:
             self.time = max(self.time, until)
         return self.stats
+
+    # -- run state -----------------------------------------------------------------------------
+    def _check_not_halted(self) -> None:
+        if self._halted is not None:
+            raise SimulationError(
+                f"this simulator of {self.model.name!r} cannot go on: {self._halted}"
+            ) from self._failure
+
+    def _check_may_go_on(self) -> None:
+        self._check_not_halted()
+        if self._running:
+            raise SimulationError(f"the simulator of {self.model.name!r} is already running (a re-entrant call)")
+
+    def _claim_lost(self, model: Model, reason: str) -> None:
+        """Called when another simulator takes ``model``, or its structure changes (``reason``)."""
+        if self._running:
+            raise SimulationError(f"cannot {reason}: a simulator of {self.model.name!r} is running it")
+        if self._halted is None:
+            self._halted = f"{reason} after it was built"
+
+    def _compact_heap(self) -> None:
+        """Drop the heap's stale entries, and all but one entry of each model."""
+        seen: set[int] = set()
+        live = []
+        for entry in self._heap:
+            time_next, rank, model = entry
+            if model._tn == time_next and rank not in seen:
+                seen.add(rank)
+                live.append(entry)
+        heapq.heapify(live)
+        self._heap[:] = live
+
+    def _resolve_route_types(self, routes: RouteTable) -> None:
+        senders: list[tuple[Any, Model, tuple[Port, ...], bool]] = [
+            (atomic, atomic, atomic._out_ports, True) for atomic in self._atomics
+        ]
+        senders.append((self._root_inputs, self.model, self.model._in_ports, False))
+        for sender, model, ports, is_output in senders:
+            for port in ports:
+                constraints: dict[type, str] = {}
+                for value_type, path in routes.route_types(model, port, from_output=is_output):
+                    if value_type is not None:
+                        constraints.setdefault(value_type, path)
+                if constraints:
+                    self._value_types[(id(sender), port.index)] = tuple(constraints.items())
 
     # -- the step --------------------------------------------------------------------------------
     def _next_model_time(self) -> float:
@@ -198,52 +370,220 @@ class Simulator:
             heapq.heappop(heap)  # stale: the model was rescheduled since
         return INFINITY
 
-    def _time_advance(self, model: Atomic, state: Any) -> float:
-        if state is None:
-            self._no_state(model)
-        sigma = model.ta(state)
-        if not sigma >= 0.0:  # also catches NaN
-            self._bad_sigma(model, sigma)
-        return sigma
+    def _step_parallel(self, t: float, until: float) -> None:
+        heap = self._heap
+        heappop = heapq.heappop
+        collected = _COLLECTED
+        # Imminent models first, in Select order; receivers join in the order they are reached.
+        inbox: dict[Any, Any] = {}
+        while heap and heap[0][0] == t:
+            model = heappop(heap)[2]
+            if model._tn == t:
+                model._tn = collected  # a duplicate heap entry for it is now stale
+                inbox[model] = None
+        imminent = list(inbox)
+        if self._inputs and self._inputs[0][0] == t:
+            self._collect([*imminent, self._take_inputs(t)], t, inbox)
+        else:
+            self._collect(imminent, t, inbox)
+        if OUTSIDE in inbox:
+            self._emit_root_outputs(t, inbox.pop(OUTSIDE))
+        deferred = self._transition(inbox, t)
+        if deferred:
+            self._run_batches(deferred, t, until)
 
-    def _take_inputs(self, t: float, inbox: dict[Any, dict[Port, list[Any]]]) -> None:
+    def _step_classic(self, t: float, until: float) -> None:
+        inbox: dict[Any, Any] = {}
+        if self._next_model_time() == t:
+            model = heapq.heappop(self._heap)[2]
+            model._tn = _COLLECTED
+            inbox[model] = None
+            self._collect([model], t, inbox)
+        else:
+            self._collect([self._take_inputs(t)], t, inbox)
+        if OUTSIDE in inbox:
+            self._emit_root_outputs(t, inbox.pop(OUTSIDE))
+        self._transition(inbox, t)
+
+    def _take_inputs(self, t: float) -> _RootInputs:
+        """The values injected for time ``t``, as the output of the root's inputs."""
         inputs = self._inputs
+        bags: dict[Port, list[Any]] = {}
         while inputs and inputs[0][0] == t:
             _, _, port, value = heapq.heappop(inputs)
-            self._trace(t, TraceKind.INPUT, self.model.name, (port.name, value))
-            self._deliver(self._root_in_routes[port.index], [value], inbox)
+            bags.setdefault(port, []).append(value)
+        self._root_inputs.state = bags
+        return self._root_inputs
 
-    def _deliver(self, routes: tuple[Any, ...], values: list[Any], inbox: dict[Any, dict[Port, list[Any]]]) -> None:
-        for i in range(0, len(routes), 2):
-            dst = routes[i]
-            dst_port = routes[i + 1]
-            box = inbox.get(dst)
-            if box is None:
-                inbox[dst] = {dst_port: values}
-            elif dst_port in box:
-                box[dst_port] = [*box[dst_port], *values]
+    def _collect(self, senders: list[Any], t: float, inbox: dict[Any, Any]) -> None:
+        """Deliver the outputs of ``senders`` into ``inbox``: receiver -> {input port: bag}.
+
+        Half of every simulation's time is spent here, so it is written for speed: no call per
+        value. A bag is the sender's tuple, or a copy of its list, shared by its receivers and
+        never changed; a second sender to the same port makes a ``_Bag`` that later senders
+        extend, so that n senders into one port cost O(n).
+        """
+        tracer = self.tracer
+        check_types = self.check_types
+        outside = OUTSIDE
+        messages = 0
+        for model in senders:
+            out = model.output(model.state)
+            if not out:
+                continue
+            ports = model._out_ports
+            routes = model._routes
+            for port, values in out.items():
+                index = port.index
+                try:
+                    foreign = ports[index] is not port  # a port of no model has index -1
+                except IndexError:
+                    foreign = True
+                if foreign:
+                    self._foreign_port(model, port)
+                if type(values) is not tuple:
+                    if type(values) is not list:
+                        self._not_a_bag(model, port, values)
+                    values = list(values)  # the sender may change its own list in its delta_int
+                count = len(values)
+                if not count:
+                    continue  # an empty bag is no event
+                if check_types:
+                    self._check_values(model, port, values)
+                if tracer is not None:
+                    self._trace_output(t, model, port, values)
+                dests = routes[index]
+                # The destinations are pairs (model, port) in a flat tuple; most routes have one.
+                n = len(dests)
+                if n == 2:
+                    dst, dst_port = dests
+                elif n:
+                    dst = dests[0]
+                    dst_port = dests[1]
+                else:
+                    continue
+                i = 2
+                while True:
+                    box = inbox.get(dst)
+                    if box is None:
+                        inbox[dst] = {dst_port: values}
+                    else:
+                        bag = box.get(dst_port)
+                        if bag is None:
+                            box[dst_port] = values
+                        elif type(bag) is _Bag:
+                            bag += values
+                        else:
+                            merged = _Bag(bag)
+                            merged += values
+                            box[dst_port] = merged
+                    if dst is not outside:
+                        messages += count
+                    if i == n:
+                        break
+                    dst = dests[i]
+                    dst_port = dests[i + 1]
+                    i += 2
+        self._messages += messages
+
+    def _transition(self, inbox: dict[Any, Any], t: float, given: _Given | None = None) -> list[Atomic]:
+        """Every model in ``inbox`` takes its transition at ``t`` and is scheduled; returns the
+        output-free imminent models left to ``_run_batches``.
+
+        ``inbox[model]`` is None for an imminent model without input (internal transition), or
+        its bags for a receiver (confluent if imminent, else external). With ``given``, every
+        model's state is known already (the start, a batch run): then it is only scheduled.
+        """
+        heap = self._heap
+        heappush = heapq.heappush
+        tracer = self.tracer
+        batchers = self._batchers
+        # The rare cases, looked at only for a model without input, with one test.
+        special = given is not None or bool(batchers)
+        collected = _COLLECTED
+        deferred: list[Atomic] = []
+        internal = confluent = external = 0
+        for model, x in inbox.items():
+            if x is None:
+                if special and (given is not None or model in batchers):
+                    if given is None:
+                        deferred.append(model)
+                        continue
+                    state = model.state
+                    internal += given.count
+                    if tracer is not None and given.count:
+                        self._trace(t, TraceKind.INTERNAL, model.path, f"{given.count} internal transitions from {given.start}")
+                else:
+                    state = model.delta_int(model.state)
+                    internal += 1
+                    if tracer is not None:
+                        self._trace(t, TraceKind.INTERNAL, model.path, state)
+            elif model._tn == collected:
+                state = model.delta_conf(model.state, x)
+                confluent += 1
+                if tracer is not None:
+                    self._trace(t, TraceKind.CONFLUENT, model.path, state)
             else:
-                box[dst_port] = values
-            if dst is not OUTSIDE:
-                self._messages += len(values)
+                state = model.delta_ext(model.state, t - model._tl, x)
+                external += 1
+                if tracer is not None:
+                    self._trace(t, TraceKind.EXTERNAL, model.path, state)
+            if state is None:
+                self._no_state(model)
+            sigma = model.ta(state)
+            time_next = t + sigma
+            # One test for the usual case, a clock that moves: then sigma is positive, not NaN.
+            if not (time_next > t or sigma == 0.0):
+                self._bad_sigma(model, t, sigma)
+            model.state = state
+            model._tl = t
+            if time_next < INFINITY:
+                model._tn = time_next
+                heappush(heap, (time_next, model._rank, model))
+            else:
+                model._tn = INFINITY  # one shared float for every passive model
+        self._internal += internal
+        self._confluent += confluent
+        self._external += external
+        return deferred
 
-    def _collect_outputs(self, model: Atomic, t: float, inbox: dict[Any, dict[Port, list[Any]]]) -> None:
-        out = model.output(model.state)
-        if not out:
+    def _run_batches(self, models: list[Atomic], t: float, until: float) -> None:
+        """Let output-free models run every internal event before anything else happens."""
+        limit = min(self._next_model_time(), self._inputs[0][0] if self._inputs else INFINITY)
+        if until < INFINITY:
+            limit = min(limit, math.nextafter(until, INFINITY))
+        # Another event at this very time: the model may still run its events at t, all of them
+        # internal and before any input, which is what its confluent transitions would do.
+        limit = max(limit, math.nextafter(t, INFINITY))
+        for model in models:
+            state, t_last, count = model.internal_run(model.state, t, limit)  # type: ignore[attr-defined]
+            if not (t <= t_last < limit) or count < 1:
+                raise SimulationError(
+                    f"model {model.path!r}: internal_run from {t} before {limit} returned last time "
+                    f"{t_last} after {count} transitions"
+                )
+            model.state = state
+            self._transition({model: None}, t_last, _Given(count, t))
+            # Nothing else happens before t_last: the clock has reached it, and no input may be
+            # injected before it any more.
+            self.time = max(self.time, t_last)
+
+    def _emit_root_outputs(self, t: float, box: dict[Port, list[Any]]) -> None:
+        sink = self.output_sink
+        if sink is not None:
+            for port, bag in box.items():
+                for value in bag:
+                    sink(OutputEvent(t, port.name, value))
             return
-        ports = model._out_ports
-        for port, values in out.items():
-            index = port.index
-            if index < 0 or index >= len(ports) or ports[index] is not port:
-                self._foreign_port(model, port)
-            if type(values) is list:
-                values = list(values)
-            elif type(values) is not tuple:
-                self._not_a_bag(model, port, values)
-            if self.check_types:
-                self._check_values(model, port, values)
-            self._trace(t, TraceKind.OUTPUT, model.path, (port.name, list(values)))
-            self._deliver(model._routes[index], values, inbox)
+        outputs = self.outputs
+        outputs.extend(OutputEvent(t, port.name, value) for port, bag in box.items() for value in bag)
+        if self.max_outputs is not None and len(outputs) > self.max_outputs:
+            del outputs[self.max_outputs :]
+            raise SimulationError(
+                f"the root model {self.model.name!r} output more than max_outputs = {self.max_outputs} "
+                f"values by time {t}: the first {self.max_outputs} are kept in outputs; give an "
+                "output_sink to stream them, or a larger max_outputs"
+            )
 
     # -- errors found while stepping -----------------------------------------------------------
     @staticmethod
@@ -256,202 +596,46 @@ class Simulator:
             f"model {model.path!r} output {values!r} on {port.name!r}: expected a list or tuple of values"
         )
 
-    @staticmethod
-    def _check_values(model: Atomic, port: Port, values: Any) -> None:
-        for value in values:
-            if not port.accepts(value):
-                raise SimulationError(
-                    f"model {model.path!r} output {value!r} on {port.name!r}: expected {port.value_type.__name__}"
-                )
+    def _check_values(self, sender: Any, port: Port, values: Any) -> None:
+        for value_type, path in self._value_types.get((id(sender), port.index), ()):
+            for value in values:
+                if not isinstance(value, value_type):
+                    what = "input" if sender is self._root_inputs else f"model {sender.path!r} output"
+                    raise SimulationError(
+                        f"{what} {value!r} on {port.name!r}: expected {type_name(value_type)}, on the route {path}"
+                    )
 
     @staticmethod
     def _no_state(model: Atomic) -> None:
-        raise ModelError(f"model {model.path!r} ({type(model).__name__}): a transition returned None as state")
+        raise ModelError(
+            f"model {model.path!r} ({type(model).__name__}): a transition returned None as state "
+            "(or the model has no initial state)"
+        )
 
     @staticmethod
-    def _bad_sigma(model: Atomic, sigma: Any) -> None:
+    def _bad_sigma(model: Atomic, t: float, sigma: Any) -> None:
+        if sigma > 0.0:
+            raise SimulationError(
+                f"model {model.path!r}: time advance {sigma!r} at time {t!r} does not advance the clock "
+                f"({t!r} + {sigma!r} == {t!r} in floating point); use a larger time advance, or 0 for "
+                "an immediate event"
+            )
         raise SimulationError(f"model {model.path!r}: ta returned {sigma!r}, it must be >= 0")
 
-    def _emit_root_outputs(self, t: float, inbox: dict[Any, dict[Port, list[Any]]]) -> None:
-        box = inbox.pop(OUTSIDE, None)
-        if box:
-            self.outputs.extend(OutputEvent(t, port.name, value) for port, bag in box.items() for value in bag)
+    def _zero_time_loop(self, t: float) -> None:
+        paths = sorted({entry[2].path for entry in self._heap if entry[0] == t and entry[2]._tn == t})
+        shown = ", ".join(repr(path) for path in paths[:10]) + (f" and {len(paths) - 10} more" if len(paths) > 10 else "")
+        raise SimulationError(
+            f"{self._micro_step} steps at time {t} (max_steps_per_instant = {self.max_steps_per_instant}): "
+            f"a zero-time loop; the models due at that time are {shown or 'none (only injected inputs)'}"
+        )
 
-    def _schedule(self, model: Atomic, state: Any, t: float) -> None:
-        model.state = state
-        model._tl = t
-        time_next = t + self._time_advance(model, state)
-        if time_next < INFINITY:
-            model._tn = time_next
-            heapq.heappush(self._heap, (time_next, model._rank, model))
+    def _trace_output(self, t: float, sender: Any, port: Port, values: Any) -> None:
+        if sender is self._root_inputs:
+            for value in values:
+                self._trace(t, TraceKind.INPUT, sender.path, (port.name, value))
         else:
-            model._tn = INFINITY
-
-    def _step_parallel(self, t: float, until: float) -> None:
-        # The hot loop of every simulation: outputs and transitions are written out here rather
-        # than in helpers, because a Python call per event would cost a third of the run time.
-        # A bag is the sender's tuple, or a copy of its list, shared by its receivers and never
-        # changed: a second sender to the same port makes a new list.
-        heap = self._heap
-        heappop = heapq.heappop
-        heappush = heapq.heappush
-        imminent: list[Atomic] = []
-        while heap and heap[0][0] == t:
-            model = heappop(heap)[2]
-            if model._tn == t:
-                model._tn = -1.0  # collected: a duplicate heap entry for it is now stale
-                imminent.append(model)
-
-        tracer = self.tracer
-        check_types = self.check_types
-        outside = OUTSIDE
-        inbox: dict[Any, dict[Port, list[Any]]] = {}
-        messages = 0
-        for model in imminent:
-            out = model.output(model.state)
-            if not out:
-                continue
-            ports = model._out_ports
-            routes = model._routes
-            for port, values in out.items():
-                index = port.index
-                if index < 0 or index >= len(ports) or ports[index] is not port:
-                    self._foreign_port(model, port)
-                kind = type(values)
-                if kind is list:
-                    values = list(values)  # the sender may change its own list in its delta_int
-                elif kind is not tuple:
-                    self._not_a_bag(model, port, values)
-                if check_types:
-                    self._check_values(model, port, values)
-                if tracer is not None:
-                    self._trace(t, TraceKind.OUTPUT, model.path, (port.name, list(values)))
-                dests = routes[index]
-                if len(dests) == 2:  # the usual case: one destination
-                    dst, dst_port = dests
-                    box = inbox.get(dst)
-                    if box is None:
-                        inbox[dst] = {dst_port: values}
-                    elif dst_port in box:
-                        box[dst_port] = [*box[dst_port], *values]
-                    else:
-                        box[dst_port] = values
-                    if dst is not outside:
-                        messages += len(values)
-                    continue
-                for i in range(0, len(dests), 2):
-                    dst = dests[i]
-                    dst_port = dests[i + 1]
-                    box = inbox.get(dst)
-                    if box is None:
-                        inbox[dst] = {dst_port: values}
-                    elif dst_port in box:
-                        box[dst_port] = [*box[dst_port], *values]
-                    else:
-                        box[dst_port] = values
-                    if dst is not outside:
-                        messages += len(values)
-        self._messages += messages
-        if self._inputs:
-            self._take_inputs(t, inbox)
-        if outside in inbox:
-            self._emit_root_outputs(t, inbox)
-
-        batchers = self._batchers
-        deferred: list[Atomic] = []
-        internal = confluent = external = 0
-        for model in imminent:
-            x = inbox.pop(model, None)
-            if x is None:
-                if batchers and model in batchers:
-                    deferred.append(model)
-                    continue
-                state = model.delta_int(model.state)
-                internal += 1
-                if tracer is not None:
-                    self._trace(t, TraceKind.INTERNAL, model.path, state)
-            else:
-                state = model.delta_conf(model.state, x)
-                confluent += 1
-                if tracer is not None:
-                    self._trace(t, TraceKind.CONFLUENT, model.path, state)
-            if state is None:
-                self._no_state(model)
-            sigma = model.ta(state)
-            if not sigma >= 0.0:
-                self._bad_sigma(model, sigma)
-            model.state = state
-            model._tl = t
-            time_next = t + sigma
-            if time_next < INFINITY:
-                model._tn = time_next
-                heappush(heap, (time_next, model._rank, model))
-            else:
-                model._tn = INFINITY
-        for model, x in inbox.items():
-            state = model.delta_ext(model.state, t - model._tl, x)
-            external += 1
-            if tracer is not None:
-                self._trace(t, TraceKind.EXTERNAL, model.path, state)
-            if state is None:
-                self._no_state(model)
-            sigma = model.ta(state)
-            if not sigma >= 0.0:
-                self._bad_sigma(model, sigma)
-            model.state = state
-            model._tl = t
-            time_next = t + sigma
-            if time_next < INFINITY:
-                model._tn = time_next
-                heappush(heap, (time_next, model._rank, model))
-            else:
-                model._tn = INFINITY
-        self._internal += internal
-        self._confluent += confluent
-        self._external += external
-        if deferred:
-            self._run_batches(deferred, t, until)
-
-    def _run_batches(self, models: list[Atomic], t: float, until: float) -> None:
-        """Let output-free models run every internal event before anything else happens."""
-        limit = min(self._next_model_time(), self._inputs[0][0] if self._inputs else INFINITY)
-        if until < INFINITY:
-            limit = min(limit, math.nextafter(until, INFINITY))
-        # Another event at this very time: the model may still run its events at t, all of them
-        # internal and before any input, which is what its confluent transitions would do.
-        limit = max(limit, math.nextafter(t, INFINITY))
-        for model in models:
-            state, t_last, count = model.internal_run(model.state, t, limit)
-            if not (t <= t_last < limit) or count < 1:
-                raise SimulationError(
-                    f"model {model.path!r}: internal_run from {t} before {limit} returned last time "
-                    f"{t_last} after {count} transitions"
-                )
-            self._internal += count
-            if self.tracer is not None:
-                self._trace(t_last, TraceKind.INTERNAL, model.path, f"{count} internal transitions from {t}")
-            self._schedule(model, state, t_last)
-            # Nothing else happens before t_last: the clock has reached it, and no input may be
-            # injected before it any more.
-            self.time = max(self.time, t_last)
-
-    def _step_classic(self, t: float, until: float) -> None:
-        inbox: dict[Any, dict[Port, list[Any]]] = {}
-        if self._next_model_time() == t:
-            _, _, model = heapq.heappop(self._heap)
-            self._collect_outputs(model, t, inbox)
-            self._emit_root_outputs(t, inbox)
-            state = model.delta_int(model.state)
-            self._internal += 1
-            self._trace(t, TraceKind.INTERNAL, model.path, state)
-            self._schedule(model, state, t)
-        else:
-            self._take_inputs(t, inbox)
-        for receiver, x in inbox.items():
-            state = receiver.delta_ext(receiver.state, t - receiver._tl, x)
-            self._external += 1
-            self._trace(t, TraceKind.EXTERNAL, receiver.path, state)
-            self._schedule(receiver, state, t)
+            self._trace(t, TraceKind.OUTPUT, sender.path, (port.name, list(values)))
 
     def _trace(self, t: float, kind: TraceKind, model: str, detail: Any) -> None:
         if self.tracer is not None:
