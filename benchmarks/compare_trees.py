@@ -8,8 +8,12 @@ a change of the kernel is measured against its baseline in one sitting on one ma
     git worktree add ../baseline COMMIT
     python -m benchmarks.compare_trees ../baseline --repeat 9
     python -m benchmarks.compare_trees ../baseline --cases HO --size 100 --json out.json
+    python -m benchmarks.compare_trees ../baseline --instructions --size 50
 
-Both trees must have ``firedevs.devs.devstone.build_devstone`` and ``Simulator``. The transition
+Wall-clock times on a shared machine vary by 10 % and more from run to run. ``--instructions``
+counts instead the machine instructions of ``run()`` (those of a worker that builds the model and
+the simulator and runs it, less those of one that only builds them) under valgrind's cachegrind,
+which does not depend on the load; it is about 50 times slower, so use a smaller size. Both trees must have ``firedevs.devs.devstone.build_devstone`` and ``Simulator``. The transition
 counts of the two must agree in every run, or the script stops with an error.
 """
 
@@ -18,6 +22,8 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import re
+import shutil
 import subprocess
 import sys
 import time
@@ -31,8 +37,9 @@ MODULE = "benchmarks.compare_trees"
 CASES = ("HO", "HI", "LI")
 
 
-def worker(case: str, size: int) -> dict[str, Any]:
-    """One DEVStone run with whichever firedevs this interpreter imports."""
+def worker(case: str, size: int, simulate: bool = True) -> dict[str, Any]:
+    """One DEVStone run with whichever firedevs this interpreter imports (only the building of
+    the model and the simulator, without ``simulate``)."""
     import firedevs
     from firedevs.devs import Simulator
     from firedevs.devs.devstone import DevstoneVariant, build_devstone
@@ -42,7 +49,7 @@ def worker(case: str, size: int) -> dict[str, Any]:
     built = time.perf_counter()
     simulator = Simulator(model)
     initialised = time.perf_counter()
-    stats = simulator.run()
+    stats = simulator.run() if simulate else simulator.stats
     finished = time.perf_counter()
     return {
         "source": str(Path(firedevs.__file__).resolve().parents[1]),
@@ -65,6 +72,35 @@ def _spawn(tree: Path, case: str, size: int) -> dict[str, Any]:
     if Path(result["source"]) != source.resolve():
         raise BenchmarkError(f"the worker imported firedevs from {result['source']}, not from {source}")
     return result
+
+
+def _instructions(tree: Path, case: str, size: int, simulate: bool) -> int:
+    """Machine instructions of one worker under cachegrind (without cache simulation)."""
+    env = dict(os.environ, PYTHONPATH=str(tree / "src"), PYTHONDONTWRITEBYTECODE="1", PYTHONHASHSEED="0")
+    command = [
+        "valgrind", "--tool=cachegrind", "--cache-sim=no", "--cachegrind-out-file=/dev/null",
+        sys.executable, "-m", MODULE, "--worker", case, str(size), *([] if simulate else ["--no-run"]),
+    ]
+    done = subprocess.run(command, cwd=REPO_ROOT, env=env, capture_output=True, text=True, timeout=3600, check=False)
+    match = re.search(r"I\s+refs:\s+([\d,]+)", done.stderr)
+    if done.returncode != 0 or match is None:
+        raise BenchmarkError(f"{' '.join(command)} with {tree} failed ({done.returncode}):\n{done.stderr[-2000:]}")
+    return int(match.group(1).replace(",", ""))
+
+
+def count_instructions(other: Path, cases: Sequence[str], size: int) -> str:
+    """A table of the instructions of ``run()`` in both trees, per case."""
+    if shutil.which("valgrind") is None:
+        raise BenchmarkError("--instructions needs valgrind (apt-get install valgrind)")
+    rows = []
+    for case in cases:
+        counts = {}
+        for label, tree in (("this", REPO_ROOT), ("other", other)):
+            counts[label] = _instructions(tree, case, size, True) - _instructions(tree, case, size, False)
+            print(f"  {case} {label:<5} run() {counts[label] / 1e6:.1f} M instructions", file=sys.stderr, flush=True)
+        rows.append([f"{case} {size}x{size}", counts["this"] / 1e6, counts["other"] / 1e6, ratio(counts["this"], counts["other"])])
+    note = f"this = {REPO_ROOT}, other = {other}; machine instructions of run(), millions (valgrind cachegrind)"
+    return format_table(["case", "M instr this", "M instr other", "this/other"], rows) + "\n" + note
 
 
 def compare(other: Path, cases: Sequence[str], size: int, repeat: int) -> dict[str, Any]:
@@ -114,6 +150,8 @@ def format_comparison(result: dict[str, Any]) -> str:
 def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog=f"python -m {MODULE}", description=__doc__.splitlines()[0])
     parser.add_argument("--worker", nargs=2, metavar=("CASE", "SIZE"), help=argparse.SUPPRESS)
+    parser.add_argument("--no-run", action="store_true", help=argparse.SUPPRESS)
+    parser.add_argument("--instructions", action="store_true", help="count run()'s instructions under valgrind")
     parser.add_argument("other", nargs="?", type=Path, help="the other checkout (a directory holding src/firedevs)")
     parser.add_argument("--cases", default=",".join(CASES), help="comma-separated DEVStone variants (default HO,HI,LI)")
     parser.add_argument("--size", type=int, default=100, help="width = depth (default 100)")
@@ -122,7 +160,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     if args.worker:
         case, size = args.worker
-        print(json.dumps(worker(case, int(size))))
+        print(json.dumps(worker(case, int(size), simulate=not args.no_run)))
         return 0
     if args.other is None or not (args.other / "src" / "firedevs").is_dir():
         parser.error("give the other checkout: a directory holding src/firedevs")
@@ -131,6 +169,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     if unknown or args.size < 1 or args.repeat < 1:
         parser.error(f"cases must be among {CASES} (got {unknown}), size and repeat >= 1")
     try:
+        if args.instructions:
+            print(count_instructions(args.other.resolve(), cases, args.size))
+            return 0
         result = compare(args.other.resolve(), cases, args.size, args.repeat)
     except BenchmarkError as error:
         print(f"FAILED: {error}", file=sys.stderr)
