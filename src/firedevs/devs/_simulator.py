@@ -520,11 +520,16 @@ class Simulator:
                         self._trace(t, TraceKind.INTERNAL, model.path, state)
             elif model._tn == collected:
                 state = model.delta_conf(model.state, x)
+                inbox[model] = None  # free the bags now, see below
                 confluent += 1
                 if tracer is not None:
                     self._trace(t, TraceKind.CONFLUENT, model.path, state)
             else:
                 state = model.delta_ext(model.state, t - model._tl, x)
+                # Free the bags at once rather than with the inbox: else the heap entries made
+                # meanwhile count as that many more live objects, and the garbage collector
+                # runs twice as often (a fifth of the run time on DEVStone HO).
+                inbox[model] = None
                 external += 1
                 if tracer is not None:
                     self._trace(t, TraceKind.EXTERNAL, model.path, state)
