@@ -505,3 +505,27 @@ def test_a_model_due_at_time_minus_one_fires_once() -> None:
     # gen at -1.5 (the keeper, 0.5 in, keeps its time: -1.5 + 0.5 = -1.0); keeper at -1.0.
     assert keeper.received == 1 and keeper.time_last == -1.0
     assert stats.internal_transitions == 2
+
+
+def test_another_holder_of_run_state_is_told_when_a_simulator_takes_its_models() -> None:
+    """The protocol a closed model uses over its components: ``claim`` and ``_claim_lost``."""
+    from firedevs.devs import claim, iter_models
+
+    class Holder:
+        def __init__(self) -> None:
+            self.lost: list[tuple[str, str]] = []
+
+        def _claim_lost(self, model: Any, reason: str) -> None:
+            self.lost.append((model.path, reason))
+
+    top, _ = _gen_rec()
+    holder = Holder()
+    claim(holder, iter_models(top))
+    top.connect("gen", "out", top.add_component(Recorder("late")), "in")
+    assert holder.lost[:2] == [
+        ("top", "add a component 'late' to model 'top'"),
+        ("top", "add a coupling to model 'top'"),
+    ]
+    holder.lost.clear()
+    Simulator(top)
+    assert len(holder.lost) == 1 and holder.lost[0][1].startswith("use model 'top' in Simulator")
