@@ -186,7 +186,7 @@ def test_a_second_simulator_on_a_model_ends_the_first() -> None:
     first = Simulator(top)
     first.run(until=1.5)
     second = Simulator(top)
-    with pytest.raises(SimulationError, match="cannot go on: use model 'top'.* in Simulator"):
+    with pytest.raises(SimulationError, match=r"cannot go on: use model 'top' in another Simulator\('top'\) after it was built"):
         first.run()
     with pytest.raises(SimulationError, match="cannot go on"):
         first.inject("x", 1, 2.0)
@@ -528,4 +528,4 @@ def test_another_holder_of_run_state_is_told_when_a_simulator_takes_its_models()
     ]
     holder.lost.clear()
     Simulator(top)
-    assert len(holder.lost) == 1 and holder.lost[0][1].startswith("use model 'top' in Simulator")
+    assert holder.lost == [("top", "use model 'top' in another Simulator('top')")]

@@ -517,6 +517,6 @@ def claim(holder: Any, models: Iterable[Model]) -> None:
         if user is not None and user is not holder:
             previous.setdefault(id(user), (user, model))
     for user, model in previous.values():
-        user._claim_lost(model, f"use model {model.path!r} in {type(holder).__name__} {holder!r}")
+        user._claim_lost(model, f"use model {model.path!r} in another {holder!r}")
     for model in models:
         model._claim = reference

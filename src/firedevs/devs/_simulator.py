@@ -3,8 +3,8 @@
 At start the hierarchy is resolved once into routes from each atomic output port to the atomic
 input ports (and root output ports) it reaches through any depth of EOC, IC and EIC, so that an
 event costs the same at depth 100 as at depth 1. Imminent models come from a binary heap of
-``(time_next, rank, model)`` with lazy deletion; ``rank`` is the Select order, which makes every
-run deterministic. Simultaneous events are told apart by super-dense time: each step at the same
+``(time_next, rank, model)`` with lazy deletion, compacted when stale entries outnumber the
+models; ``rank`` is the Select order, which makes every run deterministic. Simultaneous events are told apart by super-dense time: each step at the same
 time gets the next micro-step index.
 """
 
@@ -227,6 +227,9 @@ class Simulator:
             atomic._tn = _COLLECTED
         # Pushed in rank order at one time, the entries form a heap as they come.
         self._transition(dict.fromkeys(self._atomics), start_time, _AT_START)
+
+    def __repr__(self) -> str:
+        return f"Simulator({self.model.name!r})"
 
     # -- public API ------------------------------------------------------------------------------
     def inject(self, port: Port | str, value: Any, time: float) -> None:
