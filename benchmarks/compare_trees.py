@@ -63,7 +63,9 @@ def worker(case: str, size: int, simulate: bool = True) -> dict[str, Any]:
 
 def _spawn(tree: Path, case: str, size: int) -> dict[str, Any]:
     source = tree / "src"
-    env = dict(os.environ, PYTHONPATH=str(source), PYTHONDONTWRITEBYTECODE="1")
+    # Bytecode caches are written (by the warm-up run of each tree), so that no timed run
+    # compiles a changed module first: its garbage would move the collector's schedule.
+    env = dict(os.environ, PYTHONPATH=str(source))
     command = [sys.executable, "-m", MODULE, "--worker", case, str(size)]
     done = subprocess.run(command, cwd=REPO_ROOT, env=env, capture_output=True, text=True, timeout=900, check=False)
     if done.returncode != 0:
@@ -107,6 +109,8 @@ def compare(other: Path, cases: Sequence[str], size: int, repeat: int) -> dict[s
     """Run every case ``repeat`` times per tree, alternating them; medians and ratios."""
     trees = {"this": REPO_ROOT, "other": other}
     runs: dict[str, dict[str, list[dict[str, Any]]]] = {case: {"this": [], "other": []} for case in cases}
+    for tree in trees.values():
+        _spawn(tree, cases[0], 2)  # the warm-up: writes the bytecode caches
     for rep in range(repeat):
         order = ("this", "other") if rep % 2 == 0 else ("other", "this")
         for case in cases:

@@ -16,6 +16,7 @@ COMMANDS = (
     ["benchmarks.compare_xdevs", "--build-scaling"],
     ["benchmarks.memory_per_atomic"],
     ["benchmarks.coupling_fanout"],
+    ["benchmarks.fan_in"],
     ["benchmarks.forest"],
     ["benchmarks.paper_validation"],
 )
