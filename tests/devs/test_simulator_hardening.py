@@ -437,7 +437,7 @@ def test_rescheduling_leaves_a_heap_of_bounded_size() -> None:
     peak = 0
     while sim.time_next < 500.0:
         sim.run(max_steps=500)
-        peak = max(peak, len(sim._heap))  # the heap itself: memory is the property under test
+        peak = max(peak, sim._entries)  # the schedule itself: its memory is the property under test
     assert keeper.received == 20_000
     assert peak <= 2 * 2 + 64  # two atomic models: at most 2 per model plus the slack
     sim.run()

@@ -2,9 +2,11 @@
 
 At start the hierarchy is resolved once into routes from each atomic output port to the atomic
 input ports (and root output ports) it reaches through any depth of EOC, IC and EIC, so that an
-event costs the same at depth 100 as at depth 1. Imminent models come from a binary heap of
-``(time_next, rank, model)`` with lazy deletion, compacted when stale entries outnumber the
-models; ``rank`` is the Select order, which makes every run deterministic. Simultaneous events are told apart by super-dense time: each step at the same
+event costs the same at depth 100 as at depth 1. The schedule is a bucket of models per time of
+next event, with a binary heap of those times: a step takes a whole bucket and sorts it by
+``rank``, the Select order, which makes every run deterministic. A rescheduled model leaves a
+stale entry in its old bucket (lazy deletion), compacted away when stale entries outnumber the
+models. Simultaneous events are told apart by super-dense time: each step at the same
 time gets the next micro-step index.
 """
 
@@ -14,6 +16,7 @@ import dataclasses
 import enum
 import heapq
 import math
+import operator
 from collections.abc import Callable
 from typing import Any, NamedTuple
 
@@ -83,7 +86,7 @@ class SimulationStats:
 
 
 
-#: A model's ``_tn`` while it is taken from the heap for the step at hand. No heap entry has this
+#: A model's ``_tn`` while it is taken from the schedule for the step at hand. No bucket has this
 #: time (every scheduled time is finite), so an entry of a collected model always reads as stale.
 _COLLECTED = -INFINITY
 
@@ -103,6 +106,8 @@ class _Given:
 
 
 _AT_START = _Given()
+
+_rank_of = operator.attrgetter("_rank")
 
 
 class _Bag(list):  # type: ignore[type-arg]
@@ -219,13 +224,16 @@ class Simulator:
                 atomic for atomic in self._atomics
                 if getattr(type(atomic), "internal_run", None) is not None and not atomic._out_ports
             }
-        self._heap: list[tuple[float, int, Atomic]] = []
+        # The schedule: the models due at each time (in the order they were scheduled, stale
+        # entries included: a model rescheduled since, or twice), and a heap of those times.
+        self._buckets: dict[float, list[Atomic]] = {}
+        self._times: list[float] = []
+        self._entries = 0  # in all the buckets
         # Live entries are at most one per atomic model: past this many, stale ones are dropped.
-        self._heap_bound = 2 * len(self._atomics) + 64
+        self._entries_bound = 2 * len(self._atomics) + 64
         for rank, atomic in enumerate(self._atomics):
             atomic._rank = rank
             atomic._tn = _COLLECTED
-        # Pushed in rank order at one time, the entries form a heap as they come.
         self._transition(dict.fromkeys(self._atomics), start_time, _AT_START)
 
     def __repr__(self) -> str:
@@ -302,8 +310,8 @@ class Simulator:
                 step(t, until)
                 self._steps += 1
                 steps_left -= 1
-                if len(self._heap) > self._heap_bound:
-                    self._compact_heap()
+                if self._entries > self._entries_bound:
+                    self._compact_schedule()
             else:
                 return self.stats
         except BaseException as error:
@@ -337,17 +345,22 @@ class Simulator:
         if self._halted is None:
             self._halted = f"{reason} after it was built"
 
-    def _compact_heap(self) -> None:
-        """Drop the heap's stale entries, and all but one entry of each model."""
+    def _compact_schedule(self) -> None:
+        """Drop the stale entries of the schedule, and all but one entry of each model."""
+        buckets: dict[float, list[Atomic]] = {}
         seen: set[int] = set()
-        live = []
-        for entry in self._heap:
-            time_next, rank, model = entry
-            if model._tn == time_next and rank not in seen:
-                seen.add(rank)
-                live.append(entry)
-        heapq.heapify(live)
-        self._heap[:] = live
+        for time_next, bucket in self._buckets.items():
+            live = []
+            for model in bucket:
+                if model._tn == time_next and model._rank not in seen:
+                    seen.add(model._rank)
+                    live.append(model)
+            if live:
+                buckets[time_next] = live
+        self._buckets = buckets
+        self._times = list(buckets)
+        heapq.heapify(self._times)
+        self._entries = len(seen)
 
     def _resolve_route_types(self, routes: RouteTable) -> None:
         senders: list[tuple[Any, Model, tuple[Port, ...], bool]] = [
@@ -365,26 +378,34 @@ class Simulator:
 
     # -- the step --------------------------------------------------------------------------------
     def _next_model_time(self) -> float:
-        heap = self._heap
-        while heap:
-            time_next, _, model = heap[0]
-            if model._tn == time_next:
-                return time_next
-            heapq.heappop(heap)  # stale: the model was rescheduled since
+        times = self._times
+        buckets = self._buckets
+        while times:
+            time_next = times[0]
+            bucket = buckets[time_next]
+            for model in bucket:
+                if model._tn == time_next:
+                    return time_next
+            # Every model of that time was rescheduled since.
+            heapq.heappop(times)
+            del buckets[time_next]
+            self._entries -= len(bucket)
         return INFINITY
 
     def _step_parallel(self, t: float, until: float) -> None:
-        heap = self._heap
-        heappop = heapq.heappop
-        collected = _COLLECTED
-        # Imminent models first, in Select order; receivers join in the order they are reached.
-        inbox: dict[Any, Any] = {}
-        while heap and heap[0][0] == t:
-            model = heappop(heap)[2]
-            if model._tn == t:
-                model._tn = collected  # a duplicate heap entry for it is now stale
-                inbox[model] = None
-        imminent = list(inbox)
+        imminent: list[Any] = []
+        times = self._times
+        if times and times[0] == t:
+            heapq.heappop(times)
+            bucket = self._buckets.pop(t)
+            self._entries -= len(bucket)
+            collected = _COLLECTED
+            for model in bucket:
+                if model._tn == t:
+                    model._tn = collected  # a second entry for it is now stale
+                    imminent.append(model)
+            imminent.sort(key=_rank_of)  # Select order
+        inbox: dict[Any, Any] = dict.fromkeys(imminent)
         if self._inputs and self._inputs[0][0] == t:
             self._collect([*imminent, self._take_inputs(t)], t, inbox)
         else:
@@ -398,7 +419,9 @@ class Simulator:
     def _step_classic(self, t: float, until: float) -> None:
         inbox: dict[Any, Any] = {}
         if self._next_model_time() == t:
-            model = heapq.heappop(self._heap)[2]
+            # The first by Select of the models due: a scan of that time's models, as Classic
+            # DEVS fires one model per step.
+            model = min((m for m in self._buckets[t] if m._tn == t), key=_rank_of)
             model._tn = _COLLECTED
             inbox[model] = None
             self._collect([model], t, inbox)
@@ -497,7 +520,8 @@ class Simulator:
         its bags for a receiver (confluent if imminent, else external). With ``given``, every
         model's state is known already (the start, a batch run): then it is only scheduled.
         """
-        heap = self._heap
+        buckets = self._buckets
+        times = self._times
         heappush = heapq.heappush
         tracer = self.tracer
         batchers = self._batchers
@@ -505,7 +529,7 @@ class Simulator:
         special = given is not None or bool(batchers)
         collected = _COLLECTED
         deferred: list[Atomic] = []
-        internal = confluent = external = 0
+        internal = confluent = external = scheduled = 0
         for model, x in inbox.items():
             if x is None:
                 if special and (given is not None or model in batchers):
@@ -523,16 +547,11 @@ class Simulator:
                         self._trace(t, TraceKind.INTERNAL, model.path, state)
             elif model._tn == collected:
                 state = model.delta_conf(model.state, x)
-                inbox[model] = None  # free the bags now, see below
                 confluent += 1
                 if tracer is not None:
                     self._trace(t, TraceKind.CONFLUENT, model.path, state)
             else:
                 state = model.delta_ext(model.state, t - model._tl, x)
-                # Free the bags at once rather than with the inbox: else the heap entries made
-                # meanwhile count as that many more live objects, and the garbage collector
-                # runs twice as often (a fifth of the run time on DEVStone HO).
-                inbox[model] = None
                 external += 1
                 if tracer is not None:
                     self._trace(t, TraceKind.EXTERNAL, model.path, state)
@@ -547,12 +566,19 @@ class Simulator:
             model._tl = t
             if time_next < INFINITY:
                 model._tn = time_next
-                heappush(heap, (time_next, model._rank, model))
+                bucket = buckets.get(time_next)
+                if bucket is None:
+                    buckets[time_next] = [model]
+                    heappush(times, time_next)
+                else:
+                    bucket.append(model)
+                scheduled += 1
             else:
                 model._tn = INFINITY  # one shared float for every passive model
         self._internal += internal
         self._confluent += confluent
         self._external += external
+        self._entries += scheduled
         return deferred
 
     def _run_batches(self, models: list[Atomic], t: float, until: float) -> None:
@@ -631,7 +657,7 @@ class Simulator:
         raise SimulationError(f"model {model.path!r}: ta returned {sigma!r}, it must be >= 0")
 
     def _zero_time_loop(self, t: float) -> None:
-        paths = sorted({entry[2].path for entry in self._heap if entry[0] == t and entry[2]._tn == t})
+        paths = sorted({model.path for model in self._buckets.get(t, ()) if model._tn == t})
         shown = ", ".join(repr(path) for path in paths[:10]) + (f" and {len(paths) - 10} more" if len(paths) > 10 else "")
         raise SimulationError(
             f"{self._micro_step} steps at time {t} (max_steps_per_instant = {self.max_steps_per_instant}): "
