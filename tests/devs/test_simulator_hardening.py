@@ -6,7 +6,6 @@ before the fix; the docstrings say which wrong implementation each one catches.
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
 import pytest

@@ -84,8 +84,6 @@ class SimulationStats:
         return self.internal_transitions + self.external_transitions + self.confluent_transitions
 
 
-
-
 #: A model's ``_tn`` while it is taken from the schedule for the step at hand. No bucket has this
 #: time (every scheduled time is finite), so an entry of a collected model always reads as stale.
 _COLLECTED = -INFINITY
