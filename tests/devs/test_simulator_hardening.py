@@ -6,6 +6,7 @@ before the fix; the docstrings say which wrong implementation each one catches.
 
 from __future__ import annotations
 
+import tracemalloc
 from typing import Any
 
 import pytest
@@ -427,18 +428,24 @@ class Keeper(Atomic):
         return s if s[0] is None else (s[0] - e,)
 
 
-def test_rescheduling_leaves_a_heap_of_bounded_size() -> None:
+def test_rescheduling_leaves_a_schedule_of_bounded_size() -> None:
     """Catches lazy deletion without compaction: each input to the keeper leaves a dead (or
-    duplicate) heap entry, 20,000 of them by t = 200."""
+    duplicate) entry in the schedule, 20,000 of them (over a megabyte) by t = 200."""
     keeper = Keeper()
     top = _pair(Generator("gen", period=0.01, count=20_000), keeper)
     sim = Simulator(top)
-    peak = 0
-    while sim.time_next < 500.0:
-        sim.run(max_steps=500)
-        peak = max(peak, sim._entries)  # the schedule itself: its memory is the property under test
+    sim.run(until=1.0)  # every structure the run needs has been made once
+    tracemalloc.start()
+    try:
+        held_before = tracemalloc.get_traced_memory()[0]
+        sim.run(until=500.0)
+        grown = tracemalloc.get_traced_memory()[0] - held_before
+    finally:
+        tracemalloc.stop()
     assert keeper.received == 20_000
-    assert peak <= 2 * 2 + 64  # two atomic models: at most 2 per model plus the slack
+    # Bounded: a few kilobytes of schedule (at most 2 entries per model plus 64), where 19,900
+    # stale entries would take over 500 kB even as bare list slots.
+    assert grown < 100_000
     sim.run()
     # 20,000 subtractions of 0.01 (each rounded) from 1000: within 1e-6 of it.
     assert keeper.state == (None,) and keeper.time_last == pytest.approx(1000.0, abs=1e-6)
