@@ -243,12 +243,26 @@ def test_a_closed_model_declares_that_it_needs_parallel_semantics() -> None:
     assert close(generator_and_relay(0.5)).requires_parallel_semantics is True
 
 
-@pytest.mark.xfail(strict=True, reason="needs the simulator's check from branch k-sim")
 def test_a_closed_model_is_refused_under_classic_semantics() -> None:
     # A closed model fires all its imminent components in one transition: under Classic DEVS the
     # hierarchy fires one at a time, so the closure does not preserve Classic semantics.
     with pytest.raises(SimulationError):
         Simulator(close(generator_and_relay(0.5)), semantics=Semantics.CLASSIC)
+
+
+@pytest.mark.parametrize("reuse", ["simulator on the components", "coupling added"])
+def test_a_closed_model_ends_when_its_components_are_used_elsewhere(reuse: str) -> None:
+    # The closed model holds its components' run state; a simulator on the same objects, or a change of
+    # their structure, would part from it silently (a closure that claims nothing would run on).
+    coupled = generator_and_relay(0.5)
+    closed_sim = Simulator(close(coupled))
+    closed_sim.run(until=0.4)
+    if reuse == "simulator on the components":
+        Simulator(coupled)
+    else:
+        coupled.add_component(Timer("late", 1.0))
+    with pytest.raises(SimulationError, match="after it was closed"):
+        closed_sim.run()
 
 
 def test_an_input_time_lost_to_a_rounding_tie_is_corrected() -> None:

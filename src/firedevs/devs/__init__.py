@@ -12,7 +12,9 @@ from firedevs.devs._model import (
     Inputs,
     Model,
     Outputs,
+    claim,
     iter_atomics,
+    iter_models,
     time_until,
 )
 from firedevs.devs._ports import Direction, InPort, OutPort, Port
@@ -55,8 +57,10 @@ __all__ = [
     "TraceRecord",
     "TraceRecorder",
     "TraceWriter",
+    "claim",
     "close",
     "iter_atomics",
+    "iter_models",
     "time_until",
     "to_dot",
     "to_json_value",

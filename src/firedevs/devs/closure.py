@@ -50,7 +50,18 @@ import heapq
 import math
 from typing import Any
 
-from firedevs.devs._model import INFINITY, Atomic, Coupled, Inputs, Model, Outputs, iter_atomics, time_until
+from firedevs.devs._model import (
+    INFINITY,
+    Atomic,
+    Coupled,
+    Inputs,
+    Model,
+    Outputs,
+    claim,
+    iter_atomics,
+    iter_models,
+    time_until,
+)
 from firedevs.devs._ports import Port
 from firedevs.devs._routing import OUTSIDE, RouteTable
 from firedevs.errors import ModelError, SimulationError
@@ -99,7 +110,8 @@ class ClosedModel(Atomic):
     #: Classic DEVS semantics refuses it.
     requires_parallel_semantics = True
 
-    __slots__ = ("coupled", "components", "_path_suffixes", "_routes_of", "_input_routes", "_is_closed", "_cache", "_counts")
+    __slots__ = ("coupled", "components", "_path_suffixes", "_routes_of", "_input_routes", "_is_closed", "_cache", "_counts",
+                 "_lost", "__weakref__")  # fmt: skip
 
     def __init__(self, coupled: Coupled, name: str | None = None) -> None:
         if not isinstance(coupled, Coupled):
@@ -140,6 +152,17 @@ class ClosedModel(Atomic):
                 raise ModelError(f"component {component.path!r} has no initial state")
             time_next.append(_checked_ta(component, component.state))
         self.state = ClosureState([c.state for c in components], time_next)
+        # The closed model now holds its components' run state: a simulator built on them, or a
+        # change of their structure, would part from it silently, so it ends this closed model.
+        self._lost: str | None = None
+        claim(self, iter_models(coupled))
+
+    def _claim_lost(self, model: Model, reason: str) -> None:
+        self._lost = reason
+
+    def _refuse_lost(self) -> None:
+        raise SimulationError(f"closed model {self.name!r} cannot go on: {self._lost} after it was closed; "
+                              "close the coupled model again")  # fmt: skip
 
     # -- the atomic model's functions -------------------------------------------------------------
     def ta(self, s: ClosureState) -> float:
@@ -223,6 +246,8 @@ class ClosedModel(Atomic):
         """The transition its driver makes: external at ``input_time`` (``guessed``: recovered from a
         rounding tie), or (None) internal or confluent at ``time_last + ta(s)``; ``time_last`` is the
         driver's time of the closed model's previous transition."""
+        if self._lost is not None:
+            self._refuse_lost()
         # What the driver added to time_last to schedule this transition, before anything changes.
         driver_time = time_last + self.ta(s) if input_time is None else input_time
         if not s.anchored:
