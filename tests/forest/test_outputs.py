@@ -163,7 +163,8 @@ def test_files_written(tmp_path: Path) -> None:
     out = tmp_path / "out"
     paths = write_outputs(result(), out)
     names = {"arrival_time.tif", "spread_rate.tif", "fireline_intensity.tif", "burned_area.csv", "summary.json",
-             "scenario.toml", "map_t12.5.png", "map_t30.png"}
+             "scenario.toml", "map_t12.5.png", "map_t30.png", "arrival_time.asc", "perimeters.geojson",
+             "arrival_time.png", "perimeters.png", "burned_area.png", "spread.gif"}
     assert {path.name for path in paths} == names
     assert all(path.parent == out and path.is_file() for path in paths)
     assert {path.name for path in out.iterdir()} == names

@@ -1,5 +1,6 @@
-"""Files of one run: GeoTIFFs of arrival time, head spread rate and fireline intensity, the burned-area
-curve, a JSON summary and maps, all or none.
+"""Files of one run: GeoTIFFs of arrival time, head spread rate and fireline intensity, the arrival time
+as FARSITE's ESRI ASCII grid, the perimeters as GeoJSON, the burned-area curve, a JSON summary, maps and
+pictures (see forest/maps.py), all or none.
 
 The GeoTIFFs lie on the landscape's grid and CRS (a scenario without a landscape gets a local grid in
 metres, with no CRS).  The spread rate and intensity of each burned cell are those of its head fire when it
@@ -25,14 +26,17 @@ from pathlib import Path
 import numpy as np
 from PIL import Image
 
-from firedevs import __version__
+from firedevs import __version__, units
 from firedevs.errors import DataFileError, FiredevsError
 from firedevs.fire import surface_fire_grid
+from firedevs.forest.perimeters import PERIMETERS_FILE, perimeters, write_perimeters
 from firedevs.forest.result import CellPhase, FireResult
 from firedevs.forest.scenario import scenario_to_toml
-from firedevs.gis import NO_FUEL, GeoReference, LandscapeSource, write_raster
+from firedevs.gis import NO_FUEL, GeoReference, LandscapeSource, write_ascii_grid, write_raster
 
 ARRIVAL_TIME_FILE = "arrival_time.tif"
+# FARSITE's ArrivalTime.asc: minutes since the start, -9999 where never ignited; a .prj beside it on a CRS.
+ARRIVAL_TIME_ASCII_FILE = "arrival_time.asc"
 SPREAD_RATE_FILE = "spread_rate.tif"
 FIRELINE_INTENSITY_FILE = "fireline_intensity.tif"
 BURNED_AREA_FILE = "burned_area.csv"
@@ -92,6 +96,8 @@ def write_outputs(result: FireResult, out_dir: Path) -> list[Path]:
         staging.chmod(0o777 & ~_umask())
         names = [writer(result, staging) for writer in _WRITERS]
         names += _write_head_fire(result, staging)
+        names += _write_arrival_ascii(result, staging)
+        names += _write_perimeters_and_pictures(result, staging)
         names += _write_maps(result, staging)
         _move_into_place(staging, out_dir)
     except BaseException as error:
@@ -225,6 +231,20 @@ def _write_head_fire(result: FireResult, directory: Path) -> list[str]:
     return [SPREAD_RATE_FILE, FIRELINE_INTENSITY_FILE]
 
 
+def _write_arrival_ascii(result: FireResult, directory: Path) -> list[str]:
+    minutes = result.arrival_time_s / units.S_PER_MIN
+    return [path.name for path in write_ascii_grid(directory / ARRIVAL_TIME_ASCII_FILE, minutes, georeference(result))]
+
+
+def _write_perimeters_and_pictures(result: FireResult, directory: Path) -> list[str]:
+    # Imported here: matplotlib takes most of a second to load, which the commands that draw nothing skip.
+    from firedevs.forest.maps import write_pictures
+
+    georef = georeference(result)
+    found = perimeters(result, georef)  # traced once, for the GeoJSON and the map
+    return [write_perimeters(result, directory, georef, found), *write_pictures(result, directory, georef, found)]
+
+
 def _write_burned_area(result: FireResult, directory: Path) -> str:
     times, areas = result.burned_area_arrays()
     with open(directory / BURNED_AREA_FILE, "w", newline="") as stream:
@@ -253,6 +273,9 @@ def summary(result: FireResult) -> dict[str, object]:
         "maps": {time_label(t): map_file_name(t) for t in sorted(result.snapshots)},
         "rasters": {"arrival_time_s": ARRIVAL_TIME_FILE, "spread_rate_mps": SPREAD_RATE_FILE,
                     "fireline_intensity_kw_m": FIRELINE_INTENSITY_FILE},
+        "ascii_grids": {"arrival_time_min": ARRIVAL_TIME_ASCII_FILE},
+        "perimeters": PERIMETERS_FILE,
+        "pictures": _picture_names(),
         "wall_s": result.wall_s,
         "simulate_s": result.simulate_s,
         "build_s": result.build_s,
@@ -261,6 +284,13 @@ def summary(result: FireResult) -> dict[str, object]:
         "bytes_per_cell": result.bytes_per_cell,
         "firedevs_version": __version__,
     }
+
+
+def _picture_names() -> dict[str, str]:
+    from firedevs.forest import maps
+
+    return {"arrival_time": maps.ARRIVAL_MAP_FILE, "perimeters": maps.PERIMETERS_MAP_FILE,
+            "burned_area": maps.BURNED_AREA_PLOT_FILE, "spread": maps.SPREAD_GIF_FILE}  # fmt: skip
 
 
 def _write_summary(result: FireResult, directory: Path) -> str:

@@ -4,6 +4,7 @@ projects, ignitions and barriers from vector files.
 The only package of firedevs that imports rasterio (and the vector stack: pyogrio, shapely, pyproj).
 """
 
+from firedevs.gis._ascii import ASCII_NODATA, AsciiGrid, read_ascii_grid, write_ascii_grid
 from firedevs.gis._landscape import NO_FUEL, NONBURNABLE_CODES, GeoReference, Landscape, LandscapeSource, SlopeUnits
 from firedevs.gis._raster import read_geotiff_landscape, read_landscape, read_lcp, write_raster
 from firedevs.gis.farsite import (
@@ -15,9 +16,18 @@ from firedevs.gis.farsite import (
     read_farsite_input,
     read_raws,
 )
+from firedevs.gis._vector_out import LOCAL_GRID_CRS_WKT, mask_polygons, polygon_rings, write_polygons_geojson
 from firedevs.gis.vectors import PolygonCells, barrier_mask, ignition_cells, move_path_cells
 
 __all__ = [
+    "ASCII_NODATA",
+    "LOCAL_GRID_CRS_WKT",
+    "AsciiGrid",
+    "mask_polygons",
+    "polygon_rings",
+    "read_ascii_grid",
+    "write_ascii_grid",
+    "write_polygons_geojson",
     "NO_FUEL",
     "NONBURNABLE_CODES",
     "FarsiteFeature",
