@@ -269,26 +269,36 @@ def gif_frame_times(end_time_s: float) -> np.ndarray:
     return np.linspace(0.0, end_time_s, MAX_GIF_FRAMES)
 
 
+# The GIF's palette: the arrival colours in _GIF_LEVELS steps, then the background, nonflammable, paper, ink.
+_GIF_LEVELS = 252
+_GIF_UNBURNED, _GIF_NONFLAMMABLE, _GIF_PAPER, _GIF_INK = range(_GIF_LEVELS, _GIF_LEVELS + 4)
+_GIF_PALETTE = np.concatenate((
+    _ARRIVAL_COLOURMAP(np.linspace(0.0, 1.0, _GIF_LEVELS))[:, :3],
+    np.array([_UNBURNED_RGB, _NONFLAMMABLE_RGB, (1.0, 1.0, 1.0), (0.0, 0.0, 0.0)]),
+)) * 255  # fmt: skip
+
+
 def spread_frames(result: FireResult, grid: PictureGrid) -> list[Image.Image]:
-    """The GIF's frames: the landscape, each burned cell in its arrival time's colour (the arrival map's
-    scale), the time written above."""
+    """The GIF's frames, palette images: each burned cell in its arrival time's colour (the arrival map's
+    scale, in 252 steps), unburned cells light grey, nonflammable ones blue-grey, the time written above."""
     arrival = grid.arrival_s
     burned = arrival[~np.isnan(arrival)]
     top = float(burned.max()) if burned.size and burned.max() > 0 else 1.0
-    colours = (_ARRIVAL_COLOURMAP(np.nan_to_num(arrival / top))[..., :3] * 255).astype(np.uint8)
-    background = np.empty((*arrival.shape, 3), dtype=np.uint8)
-    background[:] = np.array(_UNBURNED_RGB) * 255
-    background[grid.nonflammable] = np.array(_NONFLAMMABLE_RGB) * 255
+    level = np.clip(np.nan_to_num(arrival / top) * (_GIF_LEVELS - 1), 0, _GIF_LEVELS - 1).round().astype(np.uint8)
+    background = np.where(grid.nonflammable, _GIF_NONFLAMMABLE, _GIF_UNBURNED).astype(np.uint8)
     scale = max(1, math.ceil(_GIF_MIN_PIXELS / max(arrival.shape)))
+    palette = _GIF_PALETTE.round().astype(np.uint8).ravel().tolist()
     frames = []
     for time_s in gif_frame_times(result.end_time_s):
-        pixels = np.where((arrival <= time_s)[..., None], colours, background)
+        pixels = np.where(arrival <= time_s, level, background)
         if scale > 1:
             pixels = np.repeat(np.repeat(pixels, scale, axis=0), scale, axis=1)
-        frame = Image.new("RGB", (pixels.shape[1], pixels.shape[0] + _GIF_TITLE_PIXELS), "white")
-        frame.paste(Image.fromarray(np.ascontiguousarray(pixels), mode="RGB"), (0, _GIF_TITLE_PIXELS))
+        canvas = np.full((pixels.shape[0] + _GIF_TITLE_PIXELS, pixels.shape[1]), _GIF_PAPER, dtype=np.uint8)
+        canvas[_GIF_TITLE_PIXELS:] = pixels
+        frame = Image.fromarray(canvas, mode="P")
+        frame.putpalette(palette)
         ImageDraw.Draw(frame).text((4, 3), f"{result.scenario.name}  t = {time_text(float(time_s))}{grid.note}",
-                                   fill="black")  # fmt: skip
+                                   fill=_GIF_INK)  # fmt: skip
         frames.append(frame)
     return frames
 
