@@ -89,7 +89,9 @@ def test_run(tiny: Path, tmp_path: Path, form: str, capsys: pytest.CaptureFixtur
     assert f"scenario tiny, {form} form: 20 x 20 cells of 1 m" in printed and f"to {out}" in printed
     names = {path.name for path in out.iterdir()}
     assert names == {"arrival_time.tif", "spread_rate.tif", "fireline_intensity.tif", "burned_area.csv",
-                     "summary.json", "scenario.toml", "map_t10.png", "map_t40.png", "map_t200.png"}  # fmt: skip
+                     "summary.json", "scenario.toml", "map_t10.png", "map_t40.png", "map_t200.png",
+                     "arrival_time.asc", "perimeters.geojson", "arrival_time.png", "perimeters.png",
+                     "burned_area.png", "spread.gif"}  # fmt: skip
     summary = json.loads((out / "summary.json").read_text())
     assert summary["form"] == form and summary["scenario"] == "tiny"
     with rasterio.open(out / "arrival_time.tif") as raster:

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from firedevs.forest.outputs import check_output_dir, format_table, write_outputs
+from firedevs.forest.outputs import check_output_dir, describe_output, format_table, write_outputs
 from firedevs.forest.scenario import BUILTIN_SCENARIOS, Form, load_scenario, scenario_to_toml
 from firedevs.forest.worker import FormRun, run_worker
 
@@ -40,10 +40,13 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     run = subparsers.add_parser(
         "run",
         help="simulate a wildfire scenario and write its maps, arrival times and burned area",
-        description="Simulate one scenario in one form, print a short table, and write arrival_time.tif, "
-        "spread_rate.tif and fireline_intensity.tif (on the landscape's grid and CRS), burned_area.csv, "
-        "summary.json, scenario.toml and a map_t<seconds>.png per report time into --out.  A scenario that "
-        "cannot be read (its TOML or its landscape's rasters) exits with status 2 and writes nothing.",
+        description="Simulate one scenario in one form, print a short table, and write into --out: "
+        "arrival_time.tif, spread_rate.tif and fireline_intensity.tif (on the landscape's grid and CRS), "
+        "arrival_time.asc (minutes, as FARSITE's ArrivalTime.asc), perimeters.geojson (at the report times and "
+        "the end), burned_area.csv, summary.json, scenario.toml, the maps arrival_time.png and perimeters.png, "
+        "burned_area.png, spread.gif and a map_t<seconds>.png per report time; the files are listed at the end.  "
+        "A scenario that cannot be read (its TOML or its landscape's rasters) exits with status 2 and writes "
+        "nothing.",
     )
     run.add_argument("scenario", nargs="?", default=DEFAULT_SCENARIO, help=scenario_help)
     run.add_argument(
@@ -52,6 +55,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "per cell (default: atomic)",
     )  # fmt: skip
     run.add_argument("--out", type=Path, metavar="DIR", help="output directory (default: firedevs-out/<scenario>-<form>)")
+    run.add_argument("--quiet", action="store_true",
+                     help="no progress bar and no list of the files written, only the table")  # fmt: skip
     run.set_defaults(func=_run)
 
     compare = subparsers.add_parser(
@@ -86,7 +91,11 @@ def _run(args: argparse.Namespace) -> int:
     # Files first: a closed stdout (`firedevs run | head`) must not cost the run its outputs.
     paths = write_outputs(result, out_dir)
     print(format_table(result))
-    print(f"\nwrote {len(paths)} files to {out_dir}")
+    print(f"\nwrote {len(paths)} files to {out_dir}" + ("" if args.quiet else ":"))
+    if not args.quiet:
+        width = max(len(path.name) for path in paths)
+        for path in paths:
+            print(f"  {path.name:<{width}}  {describe_output(path.name)}")
     return 0
 
 

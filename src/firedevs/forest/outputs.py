@@ -112,6 +112,29 @@ def write_outputs(result: FireResult, out_dir: Path) -> list[Path]:
     return [out_dir / name for name in names]
 
 
+def describe_output(name: str) -> str:
+    """One line saying what the output file `name` holds."""
+    from firedevs.forest import maps
+
+    if name.startswith("map_t") and name.endswith(".png"):
+        return f"the cells' phases at t = {name[len('map_t') : -len('.png')]} s (the spec's colours)"
+    return {
+        ARRIVAL_TIME_FILE: "arrival time (s), GeoTIFF",
+        ARRIVAL_TIME_ASCII_FILE: "arrival time (min), ESRI ASCII grid as FARSITE writes its ArrivalTime.asc",
+        Path(ARRIVAL_TIME_ASCII_FILE).with_suffix(".prj").name: f"the CRS of {ARRIVAL_TIME_ASCII_FILE}",
+        SPREAD_RATE_FILE: "head fire spread rate at ignition (m/s), GeoTIFF",
+        FIRELINE_INTENSITY_FILE: "head fire fireline intensity at ignition (kW/m), GeoTIFF",
+        PERIMETERS_FILE: "fire perimeters at the report times and the end, GeoJSON polygons",
+        BURNED_AREA_FILE: "burned area (ha) after each arrival, CSV",
+        SUMMARY_FILE: "the run's figures, JSON",
+        SCENARIO_FILE: "the scenario that ran: firedevs run this file repeats it",
+        maps.ARRIVAL_MAP_FILE: "map of the arrival time",
+        maps.PERIMETERS_MAP_FILE: "map of the perimeters over the landscape",
+        maps.BURNED_AREA_PLOT_FILE: "plot of the burned area over time",
+        maps.SPREAD_GIF_FILE: "animation of the spread",
+    }[name]
+
+
 def _umask() -> int:
     mask = os.umask(0)  # the only way to read it is to set it; put it straight back
     os.umask(mask)
