@@ -112,6 +112,16 @@ def test_perimeters_map_over_a_hillshade(tmp_path: Path) -> None:
     assert figure.axes[0].get_xlabel() == "easting (m)"
 
 
+def test_flat_elevation_falls_back_to_fuel_colours(tmp_path: Path) -> None:
+    made = _landscape_result(tmp_path)
+    flat = dataclasses.replace(made.scenario.landscape, elevation_m=np.full((ROWS, COLS), 250, np.int16))
+    made = dataclasses.replace(made, scenario=dataclasses.replace(made.scenario, landscape=flat))
+    georef = georeference(made)
+    figure = maps.perimeters_figure(made, georef, maps.picture_grid(made, georef), perimeters(made, georef))
+    labels = [text.get_text() for text in figure.axes[0].get_legend().get_texts()]
+    assert "fuel 101" in labels and "fuel 165" in labels
+
+
 def _paper_like(scenario_name: str) -> FireResult:
     scenario = BUILTIN_SCENARIOS[scenario_name]
     arrival = np.full((260, 260), np.nan)
@@ -209,6 +219,7 @@ def test_scale_bar_lengths(span_m: float, length_m: float) -> None:
 
 
 @pytest.mark.parametrize(("seconds", "text"), [(12.5, "12.5 s"), (3184.0, "3184 s"), (3600.0, "1 h"),
-                                                (5400.0, "1 h 30 min"), (21600.0, "6 h")])  # fmt: skip
+                                                (5400.0, "1 h 30 min"), (21600.0, "6 h"), (25191.4, "7 h"),
+                                                (25100.0, "6 h 58 min")])  # fmt: skip
 def test_time_text(seconds: float, text: str) -> None:
     assert maps.time_text(seconds) == text

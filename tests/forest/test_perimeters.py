@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import re
 from pathlib import Path
 
 import numpy as np
@@ -12,11 +13,13 @@ import pyogrio.raw
 import pyproj
 import shapely
 
+from firedevs.fire import FuelMoisture
 from firedevs.forest.outputs import georeference, write_outputs
 from firedevs.forest.perimeters import perimeter_times, perimeters
-from firedevs.gis import read_ascii_grid
+from firedevs.forest.scenario import Ignition, Scenario, WeatherEntry
+from firedevs.gis import read_ascii_grid, read_lcp
 
-from ..gis.rasters import CRS_UTM13, TRANSFORM
+from ..gis.rasters import CRS_UTM13, TRANSFORM, flatland_lcp, shared_data
 from .test_outputs import ARRIVAL, CELL_M, ROWS, _landscape_result, result
 
 
@@ -93,3 +96,32 @@ def test_ascii_arrival_grid_is_in_minutes_on_the_grid(tmp_path: Path) -> None:
     assert grid.georef.transform == tuple(TRANSFORM)[:6]
     assert pyproj.CRS(grid.georef.crs_wkt) == pyproj.CRS(CRS_UTM13.to_wkt())
     assert "-9999.0" in (tmp_path / "out" / "arrival_time.asc").read_text()
+
+
+def test_farsites_own_fire_on_its_landscape(tmp_path: Path) -> None:
+    """FARSITE's flatland arrival times (shared/data) as a firedevs result on FARSITE's own LCP (custom
+    Albers CRS, no EPSG code): our arrival_time.asc is FARSITE's file again, but for its '0.0' quirk, and
+    the hourly perimeters lie on the landscape, in its CRS."""
+    run = "flatland_centerIgnit_3mph0deg7hr_RAWS"
+    farsite_path = shared_data("farsite-flatland", "outputs", run, f"{run}_ArrivalTime.asc")
+    landscape = read_lcp(flatland_lcp())
+    farsite = read_ascii_grid(farsite_path)
+    hours = tuple(3600.0 * hour for hour in range(1, 7))
+    scenario = Scenario(name="flatland", landscape=landscape, moisture=FuelMoisture(0.03, 0.04, 0.06, 0.7, 1.0),
+                        weather=(WeatherEntry(0.0, 1.0, 0.0),), ignitions=(Ignition(50, 50, 0.0),),
+                        report_times_s=hours)  # fmt: skip
+    arrival_s = farsite.values * 60.0
+    made = dataclasses.replace(result(), scenario=scenario, arrival_time_s=arrival_s, snapshots={},
+                               end_time_s=float(np.nanmax(arrival_s)),
+                               ignited_cells=int(np.count_nonzero(~np.isnan(arrival_s))))  # fmt: skip
+    write_outputs(made, tmp_path / "out")
+    theirs = re.sub(r"(?m)(^| )0\.0(?= )", r"\g<1>00000.000", farsite_path.read_text())
+    assert (tmp_path / "out" / "arrival_time.asc").read_text() == theirs
+    path = tmp_path / "out" / "perimeters.geojson"
+    assert pyproj.CRS(pyogrio.read_info(path)["crs"]) == pyproj.CRS(landscape.georef.crs_wkt)
+    _, _, wkb, fields = pyogrio.raw.read(path)
+    assert fields[0].tolist() == list(hours) + [made.end_time_s]
+    landscape_box = shapely.box(20000.0, 20000.0, 23000.0, 23000.0)
+    for geometry, time_s in zip(shapely.from_wkb(wkb), fields[0], strict=True):
+        assert landscape_box.contains(geometry)
+        assert geometry.area == np.count_nonzero(arrival_s <= time_s) * 30.0**2

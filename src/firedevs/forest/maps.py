@@ -68,7 +68,7 @@ class PictureGrid:
 
     block: int
     arrival_s: np.ndarray  # earliest arrival of each block, NaN where none of its cells burned
-    nonflammable: np.ndarray  # bool: every sampled cell of the block is nonflammable
+    nonflammable: np.ndarray  # bool: the block's north-west cell is nonflammable
     extent: tuple[float, float, float, float]  # left, right, bottom, top in map units, of the blocks
     bounds: tuple[float, float, float, float]  # the grid's own (the last blocks may overhang it)
     map_units_per_m: float
@@ -118,8 +118,8 @@ def time_text(time_s: float) -> str:
     """A time for titles and legends: seconds under an hour, else hours and minutes."""
     if time_s < units.S_PER_H:
         return f"{time_s:.4g} s"
-    hours, seconds = divmod(time_s, units.S_PER_H)
-    return f"{int(hours)} h {seconds / units.S_PER_MIN:02.0f} min" if seconds else f"{int(hours)} h"
+    hours, minutes = divmod(round(time_s / units.S_PER_MIN), 60)  # to the minute, so 6 h 59.9 min is 7 h
+    return f"{hours} h {minutes:02d} min" if minutes else f"{hours} h"
 
 
 def _nice_length_m(span_m: float) -> float:
@@ -183,12 +183,12 @@ def arrival_time_figure(result: FireResult, georef: GeoReference, grid: PictureG
 
 
 def _fuel_background(result: FireResult, grid: PictureGrid) -> tuple[np.ndarray, list[Patch]]:
-    """RGB of the landscape under the perimeters: a hillshade of the elevation when there is one, else a
-    pale colour per fuel model; and the legend entries of the fuels."""
+    """RGB of the landscape under the perimeters: a hillshade of the elevation when it has relief, else a
+    pale colour per fuel model (a flat hillshade would show nothing); and the legend entries."""
     landscape = result.scenario.cell_landscape()
     block = grid.block
-    if landscape.elevation_m is not None:
-        elevation = np.asarray(landscape.elevation_m[::block, ::block], dtype=np.float64)
+    elevation = None if landscape.elevation_m is None else np.asarray(landscape.elevation_m[::block, ::block], dtype=np.float64)
+    if elevation is not None and np.ptp(elevation) > 0:
         side_m = result.scenario.grid.cell_size_m * block
         shade = LightSource(azdeg=_LIGHT_AZIMUTH_DEG, altdeg=_LIGHT_ALTITUDE_DEG).hillshade(
             elevation, vert_exag=1.0, dx=side_m, dy=side_m)  # fmt: skip
