@@ -14,7 +14,7 @@ from mpl_toolkits.axes_grid1.anchored_artists import AnchoredSizeBar
 from PIL import Image
 
 from firedevs.forest import maps
-from firedevs.forest.outputs import georeference, write_outputs
+from firedevs.forest.outputs import OutputError, georeference, write_outputs
 from firedevs.forest.perimeters import perimeters
 from firedevs.forest.result import FireResult
 from firedevs.forest.scenario import BUILTIN_SCENARIOS, Grid
@@ -59,7 +59,9 @@ def test_arrival_map_tells_burned_from_unburned(tmp_path: Path) -> None:
     georef = georeference(made)
     figure = maps.arrival_time_figure(made, georef, maps.picture_grid(made, georef))
     path = _saved(figure, tmp_path, "arrival.png")
-    burned, unburned, nonflammable = (_pixel(figure, path, *_cell_centre(made, c)) for c in (BURNED, UNBURNED, NONFLAMMABLE))
+    burned, unburned, nonflammable = (
+        _pixel(figure, path, *_cell_centre(made, cell)) for cell in (BURNED, UNBURNED, NONFLAMMABLE)
+    )
     assert burned != unburned and nonflammable != unburned and burned != nonflammable
     assert unburned == UNBURNED_RGB
     # The latest arrival (60 s, cell (2, 2)) is the top of the colour scale, the first (0 s) its bottom.
@@ -166,7 +168,8 @@ def test_gif_frames(tmp_path: Path) -> None:
         def colour(frame: int, cell: tuple[int, int]) -> tuple[int, ...]:
             gif.seek(frame)
             row, col = cell
-            return gif.convert("RGB").getpixel((col * scale + scale // 2, maps._GIF_TITLE_PIXELS + row * scale + scale // 2))
+            centre = (col * scale + scale // 2, maps._GIF_TITLE_PIXELS + row * scale + scale // 2)
+            return gif.convert("RGB").getpixel(centre)
 
         assert colour(0, BURNED) != colour(0, (0, 1))  # at t = 0 only the igniter's cell has burned
         assert colour(0, (0, 1)) == UNBURNED_RGB
@@ -223,3 +226,13 @@ def test_scale_bar_lengths(span_m: float, length_m: float) -> None:
                                                 (25100.0, "6 h 58 min")])  # fmt: skip
 def test_time_text(seconds: float, text: str) -> None:
     assert maps.time_text(seconds) == text
+
+
+def test_a_failing_picture_leaves_no_output(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    def fail(*args: object) -> None:
+        raise OSError("no space left for the pictures")
+
+    monkeypatch.setattr(maps, "save_figure", fail)
+    with pytest.raises(OutputError, match="no space left"):
+        write_outputs(result(), tmp_path / "out")
+    assert list(tmp_path.iterdir()) == []

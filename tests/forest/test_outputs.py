@@ -211,6 +211,14 @@ def test_summary(tmp_path: Path) -> None:
                                   "fireline_intensity_kw_m": "fireline_intensity.tif"}
     assert (summary["wall_s"], summary["simulate_s"], summary["build_s"]) == (1.5, 1.0, 0.25)
     assert summary["peak_rss_mib"] == 123.4 and summary["bytes_per_cell"] == 10.0 and summary["model_bytes"] == 120
+    assert summary["ascii_grids"] == {"arrival_time_min": "arrival_time.asc"}
+    assert summary["perimeters"] == "perimeters.geojson"
+    assert summary["pictures"] == {"arrival_time": "arrival_time.png", "perimeters": "perimeters.png",
+                                   "burned_area": "burned_area.png", "spread": "spread.gif"}  # fmt: skip
+    # Every file the summary names is there.
+    named = [*summary["maps"].values(), *summary["rasters"].values(), *summary["ascii_grids"].values(),
+             summary["perimeters"], *summary["pictures"].values()]  # fmt: skip
+    assert all((tmp_path / "out" / name).is_file() for name in named)
 
 
 def test_scenario_copy(tmp_path: Path) -> None:

@@ -187,7 +187,9 @@ def _fuel_background(result: FireResult, grid: PictureGrid) -> tuple[np.ndarray,
     pale colour per fuel model (a flat hillshade would show nothing); and the legend entries."""
     landscape = result.scenario.cell_landscape()
     block = grid.block
-    elevation = None if landscape.elevation_m is None else np.asarray(landscape.elevation_m[::block, ::block], dtype=np.float64)
+    elevation = landscape.elevation_m
+    if elevation is not None:
+        elevation = np.asarray(elevation[::block, ::block], dtype=np.float64)
     if elevation is not None and np.ptp(elevation) > 0:
         side_m = result.scenario.grid.cell_size_m * block
         shade = LightSource(azdeg=_LIGHT_AZIMUTH_DEG, altdeg=_LIGHT_ALTITUDE_DEG).hillshade(
@@ -210,7 +212,9 @@ def _nonflammable_codes(codes: np.ndarray) -> list[bool]:
     return [code == NO_FUEL or code in NONBURNABLE_CODES for code in codes.tolist()]
 
 
-def perimeters_figure(result: FireResult, georef: GeoReference, grid: PictureGrid, found: Sequence[Perimeter]) -> Figure:
+def perimeters_figure(
+    result: FireResult, georef: GeoReference, grid: PictureGrid, found: Sequence[Perimeter]
+) -> Figure:
     """The perimeters over the landscape (hillshade or fuel colours), one colour per time."""
     figure = _figure()
     axes = figure.add_subplot()
@@ -243,7 +247,8 @@ def burned_area_figure(result: FireResult) -> Figure:
     # The area after the last change at or before each sample: the curve is a staircase.
     at = np.searchsorted(times, samples, side="right") - 1
     sampled = np.where(at >= 0, areas[np.maximum(at, 0)] if areas.size else 0.0, 0.0)
-    axes.step(samples / units.S_PER_MIN, sampled, where="post", color="tab:red", label=f"firedevs ({result.form.value} form)")
+    axes.step(samples / units.S_PER_MIN, sampled, where="post", color="tab:red",
+              label=f"firedevs ({result.form.value} form)")  # fmt: skip
     report = np.asarray(result.scenario.report_times_s)
     if report.size:
         axes.plot(report / units.S_PER_MIN, [result.burned_ha_at(t) for t in report], "o", color="tab:red",

@@ -53,7 +53,8 @@ class AsciiGrid:
 def _square_north_up(georef: GeoReference, where: str) -> float:
     a, b, c, d, e, f = georef.transform
     if b != 0.0 or d != 0.0 or e >= 0.0 or a <= 0.0:
-        raise InvalidInputError(f"{where}: the ASCII grid format needs a north-up grid, got transform {georef.transform}")
+        raise InvalidInputError(f"{where}: the ASCII grid format needs a north-up grid, "
+                                f"got transform {georef.transform}")  # fmt: skip
     if not math.isclose(a, -e, rel_tol=1e-9):
         raise InvalidInputError(f"{where}: the ASCII grid format needs square cells, got {a} by {-e}")
     return a
@@ -120,8 +121,8 @@ def write_ascii_grid(path: str | os.PathLike[str], values: np.ndarray, georef: G
     bad = ~np.isnan(values) & ~((values >= 0.0) & (values <= _MAX_VALUE))
     if bad.any():
         row, col = (int(i) for i in np.argwhere(bad)[0])
-        raise InvalidInputError(f"{where}: values must be in [0, {_MAX_VALUE:g}] (or NaN for none); "
-                                f"{int(bad.sum())} are not, first {values[row, col]} at row {row}, col {col}")  # fmt: skip
+        raise InvalidInputError(f"{where}: values must be in [0, {_MAX_VALUE:g}] (or NaN for none); {int(bad.sum())} "
+                                f"are not, first {values[row, col]} at row {row}, col {col}")  # fmt: skip
     cell = _square_north_up(georef, where)
     rows, cols = values.shape
     x_west, y_north = georef.transform[2], georef.transform[5]
@@ -148,7 +149,8 @@ def _header_number(path: Path, line: int, key: str, text: str, *, integer: bool 
         number = int(text) if integer else float(text)
     except ValueError:
         kind = "an integer" if integer else "a number"
-        raise DataFileError(f"ASCII grid {str(path)!r} line {line}: {key.upper()} must be {kind}, got {text!r}") from None
+        where = f"ASCII grid {str(path)!r} line {line}"
+        raise DataFileError(f"{where}: {key.upper()} must be {kind}, got {text!r}") from None
     if integer and number <= 0 or not integer and not math.isfinite(number):
         raise DataFileError(f"ASCII grid {str(path)!r} line {line}: {key.upper()} {text} is out of range")
     return number

@@ -84,7 +84,8 @@ def write_polygons_geojson(
     CRS (see the module's docstring); `description` goes in the collection's ``description`` member."""
     path = Path(path)
     if len(geometries) != len(properties):
-        raise InvalidInputError(f"GeoJSON {str(path)!r}: {len(geometries)} geometries but {len(properties)} property sets")
+        raise InvalidInputError(f"GeoJSON {str(path)!r}: {len(geometries)} geometries "
+                                f"but {len(properties)} property sets")  # fmt: skip
     # shapely writes each geometry's JSON in C; the collection around them is small.
     geometry_texts = shapely.to_geojson(np.array(list(geometries), dtype=object)) if geometries else []
     head = {"type": "FeatureCollection", "description": description, "crs": _crs_member(georef.crs_wkt)}
