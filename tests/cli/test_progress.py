@@ -54,12 +54,16 @@ def test_long_runs_draw_and_clear_one_line() -> None:
 def test_redraws_are_throttled() -> None:
     clock, stream = Clock(), Terminal()
     bar = _bar(clock, stream)
+    assert not bar.due()
     clock.now += DELAY_S
+    assert bar.due()
     bar(1.0, 10)
     clock.now += REDRAW_S / 2
+    assert not bar.due()
     bar(2.0, 20)  # too soon: skipped
     assert stream.getvalue().count("\r") == 1
     clock.now += REDRAW_S
+    assert bar.due()
     bar(3.0, 30)
     assert stream.getvalue().count("\r") == 2
 
@@ -75,6 +79,7 @@ def test_disabled_bar_writes_nothing() -> None:
     clock, stream = Clock(), Terminal()
     bar = _bar(clock, stream, enabled=False)
     clock.now += 10 * DELAY_S
+    assert not bar.due()
     bar(1.0, 10)
     bar.close()
     assert stream.getvalue() == ""

@@ -3,7 +3,8 @@
 `ProgressBar` is called by the simulation loop as ``progress(sim_time_s, cells_burned)``, as often as it
 likes: it draws nothing during the first `DELAY_S` seconds (short runs stay silent), then redraws one line
 at most every `REDRAW_S` seconds, and nothing at all when disabled (``--quiet``, or the stream is not a
-terminal: a log file or a pipe gets no carriage returns).  The bar shows the simulated time against
+terminal: a log file or a pipe gets no carriage returns); `due()` says whether a call would draw, for a
+loop whose figures cost something to gather.  The bar shows the simulated time against
 `until_s` when the scenario has one, else the share of the grid's cells burned (a fire that stops before
 burning them all ends short of the end of the bar).
 """
@@ -49,12 +50,18 @@ class ProgressBar:
         self._last_drawn: float | None = None
         self._width = 0
 
-    def __call__(self, sim_time_s: float, cells_burned: int) -> None:
+    def due(self) -> bool:
+        """Whether a call now would draw: a loop whose figures cost something to gather (a count over the
+        grid) can ask first."""
         if not self.enabled:
+            return False
+        now = self._clock()
+        return now - self._started >= DELAY_S and (self._last_drawn is None or now - self._last_drawn >= REDRAW_S)
+
+    def __call__(self, sim_time_s: float, cells_burned: int) -> None:
+        if not self.due():
             return
         now = self._clock()
-        if now - self._started < DELAY_S or (self._last_drawn is not None and now - self._last_drawn < REDRAW_S):
-            return
         self._last_drawn = now
         line = self.line(sim_time_s, cells_burned, now - self._started)
         # Pad over what a longer previous line left behind.
