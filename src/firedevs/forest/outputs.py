@@ -256,7 +256,8 @@ def _write_head_fire(result: FireResult, directory: Path) -> list[str]:
 
 def _write_arrival_ascii(result: FireResult, directory: Path) -> list[str]:
     minutes = result.arrival_time_s / units.S_PER_MIN
-    return [path.name for path in write_ascii_grid(directory / ARRIVAL_TIME_ASCII_FILE, minutes, georeference(result))]
+    written = write_ascii_grid(directory / ARRIVAL_TIME_ASCII_FILE, minutes, georeference(result))
+    return [path.name for path in written]
 
 
 def _write_perimeters_and_pictures(result: FireResult, directory: Path) -> list[str]:

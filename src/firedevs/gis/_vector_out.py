@@ -3,8 +3,8 @@
 The GeoJSON carries the grid's CRS in the 2008 specification's ``crs`` member, which GDAL (so QGIS)
 reads: an ``urn:ogc:def:crs:EPSG::<code>`` name when the CRS is an EPSG one, else its WKT as the name
 (GDAL takes any WKT there).  A grid with no CRS gets an engineering (local) CRS in metres, named as such,
-because a GeoJSON without ``crs`` is read as longitude and latitude (RFC 7946), which would put a local
-grid off the coast of Africa.  Coordinates are map coordinates, never reprojected.
+because a GeoJSON without ``crs`` is read as longitude and latitude (RFC 7946), which would take a local
+grid's metres for degrees near latitude 0, longitude 0.  Coordinates are map coordinates, never reprojected.
 """
 
 from __future__ import annotations
