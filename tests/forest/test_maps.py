@@ -94,7 +94,7 @@ def test_perimeters_map_over_fuel_colours(tmp_path: Path) -> None:
     assert fuel != nonflammable
     labels = [text.get_text() for text in figure.axes[0].get_legend().get_texts()]
     assert labels[:3] == ["12.5 s: 0.002 ha", "30 s: 0.0028 ha", "75 s (end): 0.004 ha"]
-    assert "fuel 1" in labels
+    assert labels[3:] == ["fuel 1", "nonflammable"]  # the scenario's nonflammable cell (2, 3) has no fuel
     assert "12.5 s, 30 s, 75 s" in figure.axes[0].get_title()
 
 
@@ -121,7 +121,8 @@ def test_flat_elevation_falls_back_to_fuel_colours(tmp_path: Path) -> None:
     georef = georeference(made)
     figure = maps.perimeters_figure(made, georef, maps.picture_grid(made, georef), perimeters(made, georef))
     labels = [text.get_text() for text in figure.axes[0].get_legend().get_texts()]
-    assert "fuel 101" in labels and "fuel 165" in labels
+    assert labels[2:] == ["fuel 1", "fuel 2", "fuel 101", "fuel 102", "fuel 122", "fuel 165", "nonflammable"]
+    assert "fuel 98" not in labels  # NB8, open water: nonflammable, not a fuel colour
 
 
 def _paper_like(scenario_name: str) -> FireResult:

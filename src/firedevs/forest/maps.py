@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import matplotlib
@@ -28,7 +28,7 @@ from firedevs.forest.perimeters import Perimeter
 from firedevs.forest.result import FireResult
 from firedevs.forest.scenario import BUILTIN_SCENARIOS
 from firedevs.errors import InvalidInputError
-from firedevs.gis import NO_FUEL, NONBURNABLE_CODES, GeoReference, polygon_rings
+from firedevs.gis import GeoReference, polygon_rings
 
 ARRIVAL_MAP_FILE = "arrival_time.png"
 PERIMETERS_MAP_FILE = "perimeters.png"
@@ -68,7 +68,10 @@ class PictureGrid:
 
     block: int
     arrival_s: np.ndarray  # earliest arrival of each block, NaN where none of its cells burned
-    nonflammable: np.ndarray  # bool: the block's north-west cell is nonflammable
+    # The landscape as drawn: that of each block's north-west cell.
+    fuel: np.ndarray  # fuel codes
+    nonflammable: np.ndarray  # bool
+    elevation_m: np.ndarray | None
     extent: tuple[float, float, float, float]  # left, right, bottom, top in map units, of the blocks
     bounds: tuple[float, float, float, float]  # the grid's own (the last blocks may overhang it)
     map_units_per_m: float
@@ -107,11 +110,19 @@ def picture_grid(result: FireResult, georef: GeoReference) -> PictureGrid:
         raise InvalidInputError(f"pictures: the grid must be north-up, got transform {georef.transform}")
     block = block_size(rows, cols)
     landscape = result.scenario.cell_landscape()
-    nonflammable = np.asarray(landscape.nonflammable()[::block, ::block])
-    extent = (c, c + a * block * nonflammable.shape[1], f + e * block * nonflammable.shape[0], f)
+    # Sampled before anything is computed on it: a uniform landscape is a broadcast view of no memory.
+    every = (slice(None, None, block), slice(None, None, block))
+    elevation = None if landscape.elevation_m is None else landscape.elevation_m[every]
+    sampled = replace(landscape, fuel=landscape.fuel[every], slope=landscape.slope[every],
+                      aspect_deg=landscape.aspect_deg[every], elevation_m=elevation)  # fmt: skip
+    extent = (c, c + a * block * sampled.cols, f + e * block * sampled.rows, f)
     bounds = (c, c + a * cols, f + e * rows, f)
-    return PictureGrid(block, earliest_by_block(result.arrival_time_s, block), nonflammable, extent, bounds,
-                       map_units_per_m=a / result.scenario.grid.cell_size_m)  # fmt: skip
+    return PictureGrid(
+        block=block, arrival_s=earliest_by_block(result.arrival_time_s, block), fuel=np.asarray(sampled.fuel),
+        nonflammable=np.asarray(sampled.nonflammable()),
+        elevation_m=None if elevation is None else np.asarray(elevation, dtype=np.float64),
+        extent=extent, bounds=bounds, map_units_per_m=a / result.scenario.grid.cell_size_m,
+    )  # fmt: skip
 
 
 def time_text(time_s: float) -> str:
@@ -185,31 +196,25 @@ def arrival_time_figure(result: FireResult, georef: GeoReference, grid: PictureG
 def _fuel_background(result: FireResult, grid: PictureGrid) -> tuple[np.ndarray, list[Patch]]:
     """RGB of the landscape under the perimeters: a hillshade of the elevation when it has relief, else a
     pale colour per fuel model (a flat hillshade would show nothing); and the legend entries."""
-    landscape = result.scenario.cell_landscape()
-    block = grid.block
-    elevation = landscape.elevation_m
-    if elevation is not None:
-        elevation = np.asarray(elevation[::block, ::block], dtype=np.float64)
+    elevation = grid.elevation_m
     if elevation is not None and np.ptp(elevation) > 0:
-        side_m = result.scenario.grid.cell_size_m * block
+        side_m = result.scenario.grid.cell_size_m * grid.block
         shade = LightSource(azdeg=_LIGHT_AZIMUTH_DEG, altdeg=_LIGHT_ALTITUDE_DEG).hillshade(
             elevation, vert_exag=1.0, dx=side_m, dy=side_m)  # fmt: skip
         rgb = np.repeat(shade[..., None], 3, axis=2) * 0.6 + 0.35  # pale, so the perimeters stand out
         rgb[grid.nonflammable] = _NONFLAMMABLE_RGB
         return rgb, [Patch(color=_NONFLAMMABLE_RGB, label="nonflammable")] if grid.nonflammable.any() else []
-    fuel = np.asarray(landscape.fuel[::block, ::block])
-    codes, index = np.unique(fuel, return_inverse=True)
+    codes, index = np.unique(grid.fuel, return_inverse=True)
+    index = index.reshape(grid.fuel.shape)
+    flammable_codes = np.unique(index[~grid.nonflammable])  # a code's cells are all flammable or all not
     qualitative = matplotlib.colormaps["Pastel2"].colors
-    palette = np.array([_NONFLAMMABLE_RGB if code_is_nonflammable else qualitative[k % len(qualitative)]
-                        for k, code_is_nonflammable in enumerate(_nonflammable_codes(codes))])  # fmt: skip
-    rgb = palette[index.reshape(fuel.shape)]
+    palette = np.array([qualitative[k % len(qualitative)] for k in range(codes.size)])
+    rgb = palette[index]
     rgb[grid.nonflammable] = _NONFLAMMABLE_RGB
-    legend = [Patch(color=palette[k], label=f"fuel {code}") for k, code in enumerate(codes.tolist())]
+    legend = [Patch(color=palette[k], label=f"fuel {codes[k]}") for k in flammable_codes.tolist()]
+    if grid.nonflammable.any():
+        legend.append(Patch(color=_NONFLAMMABLE_RGB, label="nonflammable"))
     return rgb, legend[:_MAX_FUEL_LEGEND]
-
-
-def _nonflammable_codes(codes: np.ndarray) -> list[bool]:
-    return [code == NO_FUEL or code in NONBURNABLE_CODES for code in codes.tolist()]
 
 
 def perimeters_figure(
