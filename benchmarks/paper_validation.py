@@ -14,7 +14,7 @@ import numpy as np
 
 from firedevs.forest.run import simulate
 from firedevs.forest.scenario import BUILTIN_SCENARIOS, Form, Scenario
-from firedevs.forest.spread import spread_answer
+from firedevs.forest.rates import landscape_rates
 
 PAPER_HA = {300.0: 0.29, 900.0: 1.17, 1200.0: 4.28, 3184.0: 6.76}
 _SAMPLE_M = 0.1
@@ -23,8 +23,8 @@ _M2_PER_HA = 10_000.0
 
 def ellipse_area_ha(scenario: Scenario, time_s: float) -> float:
     """Area (ha) of the exact elliptical fire at ``time_s``, clipped to the scenario's grid."""
-    answer = spread_answer(scenario, scenario.weather[0])
-    lw = answer.length_to_breadth
+    rates = landscape_rates(scenario)  # a uniform landscape: one site class
+    lw = float(rates.length_to_breadth[0, 0])
     eccentricity = np.sqrt(lw**2 - 1.0) / lw
     side = scenario.grid.cell_size_m
     ignition = scenario.ignitions[0]
@@ -33,8 +33,8 @@ def ellipse_area_ha(scenario: Scenario, time_s: float) -> float:
     ys = np.arange(_SAMPLE_M / 2, scenario.grid.rows * side, _SAMPLE_M)
     dx, dy = np.meshgrid(xs - x0, ys - y0)  # y grows southward, as rows do
     bearing = np.arctan2(dx, -dy)  # clockwise from north
-    theta = bearing - np.deg2rad(answer.direction_deg)
-    rate = answer.ros_max_mps * (1.0 - eccentricity) / (1.0 - eccentricity * np.cos(theta))
+    theta = bearing - np.deg2rad(rates.direction_deg[0, 0])
+    rate = rates.ros_max_mps[0, 0] * (1.0 - eccentricity) / (1.0 - eccentricity * np.cos(theta))
     inside = np.hypot(dx, dy) <= rate * time_s
     return float(inside.sum() * _SAMPLE_M**2 / _M2_PER_HA)
 
@@ -43,7 +43,7 @@ def main() -> None:
     for name in ("paper-260", "paper-table3"):
         scenario = BUILTIN_SCENARIOS[name]
         result = simulate(scenario, Form.ATOMIC)
-        lw = spread_answer(scenario, scenario.weather[0]).length_to_breadth
+        lw = float(landscape_rates(scenario).length_to_breadth[0, 0])
         print(f"{name} (lw = {lw:.4f}); burned area in ha")
         print(f"{'time (s)':>9} {'paper':>7} {'firedevs':>9} {'ellipse':>8}")
         for time_s in scenario.report_times_s:

@@ -16,6 +16,7 @@ from firedevs.devs.closure import ClosedModel, close
 from firedevs.fire import FuelMoisture
 from firedevs.forest.cell import Ash, Burning, ForestCellSpace, build_coupled_model
 from firedevs.forest.components import GISInterface, Igniter, RothermelModel
+from firedevs.forest.rates import landscape_rates
 from firedevs.forest.run import simulate
 from firedevs.forest.scenario import Form, Grid, Ignition, Scenario, Terrain, WeatherEntry
 
@@ -49,10 +50,11 @@ def build_with_closed_space(scenario: Scenario) -> tuple[Coupled, ClosedModel]:
     top = Coupled("wildfire")
     igniter = top.add_component(Igniter(scenario))
     gis = top.add_component(GISInterface(scenario))
-    rothermel = RothermelModel(scenario)
+    rates = landscape_rates(scenario)
+    rothermel = RothermelModel(rates)
     rothermel.add_reply_ports(scenario.cells)
     top.add_component(rothermel)
-    space = close(ForestCellSpace(scenario))
+    space = close(ForestCellSpace(scenario, rates))
     assert isinstance(space, ClosedModel)
     top.add_component(space)
     top.connect(igniter, Igniter.ignite, space, "ignite")

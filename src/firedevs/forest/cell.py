@@ -2,8 +2,8 @@
 coupled model with Moore-neighbourhood couplings, beside the Igniter, GIS and Rothermel atomics.
 
 A ForestCell has the spec's 11 input ports (InN ... InNW, InIgn, InPar, InRot) and 9 output ports
-(OutN ... OutNW, OutPar). Once ignited it asks the Rothermel model for its spread (OutPar, answered
-on InRot), then sends its neighbours their ignition in time order, each message carrying the time
+(OutN ... OutNW, OutPar). Once ignited it asks the Rothermel model for its spread, giving its own
+site (fuel, slope, aspect) and the weather it knows (OutPar, answered on InRot), then sends its neighbours their ignition in time order, each message carrying the time
 the fire reaches that neighbour's centre, and turns to Ash after its last message. A weather change
 (InPar) makes a burning cell compute what is left of each distance and ask again (spec eq. 5).
 
@@ -21,13 +21,14 @@ from typing import Any
 
 from firedevs.devs import INFINITY, Atomic, Coupled, InPort, Inputs, OutPort, Outputs, time_until
 from firedevs.forest.components import GISInterface, Igniter, IgnitionOrder, RothermelModel, SpreadRequest
+from firedevs.forest.rates import LandscapeRates, landscape_rates
 from firedevs.forest.scenario import Scenario
 from firedevs.forest.spread import (
     OFFSETS,
     OPPOSITE,
+    SiteClass,
     SpreadAnswer,
     WeatherChange,
-    decompose,
     distances_m,
     message_time,
     neighbour_mask,
@@ -123,7 +124,7 @@ class CellContext:
 class ForestCell(Atomic):
     """The spec's ForestCell atomic model."""
 
-    __slots__ = ("index", "mask", "context")
+    __slots__ = ("index", "mask", "site", "context")
 
     in_n, in_ne, in_e, in_se, in_s, in_sw, in_w, in_nw = (InPort(float, name=f"In{n}") for n in COMPASS_PORT_NAMES)
     in_ign = InPort(IgnitionOrder, name="InIgn")
@@ -134,10 +135,12 @@ class ForestCell(Atomic):
     )
     out_par = OutPort(SpreadRequest, name="OutPar")
 
-    def __init__(self, name: str, index: int, mask: int, context: CellContext, nonflammable: bool) -> None:
-        super().__init__(name, NONFLAMMABLE if nonflammable else context.unburned.setdefault(-1, Unburned(None)))
+    def __init__(self, name: str, index: int, mask: int, context: CellContext, site: SiteClass | None) -> None:
+        """``site`` None: a nonflammable cell."""
+        super().__init__(name, NONFLAMMABLE if site is None else context.unburned.setdefault(-1, Unburned(None)))
         self.index = index
         self.mask = mask
+        self.site = site
         self.context = context
 
     def ta(self, s: Any) -> float:
@@ -151,7 +154,7 @@ class ForestCell(Atomic):
 
     def output(self, s: Any) -> Outputs:
         if s.step is Step.REQUEST:
-            return {ForestCell.out_par: (SpreadRequest(self.index, s.weather),)}
+            return {ForestCell.out_par: (SpreadRequest(self.index, self.site, s.weather),)}
         out = {}
         for i in self._due(s):
             out[OUT_PORTS[i]] = (message_time(s.t_ref, s.distances[i], s.rates[i]),)
@@ -208,7 +211,7 @@ class ForestCell(Atomic):
         if answers and s.step is Step.WAIT:
             if not s.pending:
                 return Ash(s.arrival_s)  # no neighbour: nothing to send
-            s.rates = decompose(answers[-1])
+            s.rates = answers[-1].rates_mps
             s.step = Step.SPREAD
             s.update_next_key()
         return s  # ignition messages to a burning cell change nothing
@@ -254,8 +257,10 @@ class ForestCellSpace(Coupled):
     Rothermel model), and the ``answer`` input array (answer k goes to cell k's InRot).
     """
 
-    def __init__(self, scenario: Scenario, name: str = "forest_cell_space") -> None:
+    def __init__(self, scenario: Scenario, rates: LandscapeRates | None = None, name: str = "forest_cell_space") -> None:
+        """``rates``: the landscape's site classes (computed from ``scenario`` if not given)."""
         super().__init__(name)
+        rates = landscape_rates(scenario) if rates is None else rates
         rows, cols = scenario.grid.rows, scenario.grid.cols
         self.rows, self.cols = rows, cols
         ignite = self.add_in_port("ignite", IgnitionOrder)
@@ -263,14 +268,20 @@ class ForestCellSpace(Coupled):
         requests = self.add_out_port("requests", SpreadRequest)
         self.answer_ports = self.add_in_ports("answer", rows * cols, SpreadAnswer)
         context = CellContext(distances_m(scenario.grid.cell_size_m), {})
-        nonflammable = set(scenario.nonflammable)
+        sites = [
+            SiteClass(k, int(rates.fuel_code[k]), float(rates.slope_deg[k]), float(rates.aspect_deg[k]))
+            for k in range(rates.class_count)
+        ]
+        classes, no_class = rates.classes, rates.no_class
         self.cells: list[ForestCell] = []
         for row in range(rows):
             for col in range(cols):
                 index = row * cols + col
+                k = int(classes[index])
                 cell = ForestCell(
-                    f"c{row}_{col}", index, neighbour_mask(row, col, rows, cols), context, (row, col) in nonflammable
-                )
+                    f"c{row}_{col}", index, neighbour_mask(row, col, rows, cols), context,
+                    None if k == no_class else sites[k],
+                )  # fmt: skip
                 self.add_component(cell)
                 self.cells.append(cell)
                 self.connect(self, ignite, cell, ForestCell.in_ign)
@@ -290,10 +301,11 @@ def build_coupled_model(scenario: Scenario) -> tuple[Coupled, ForestCellSpace]:
     top = Coupled("wildfire")
     igniter = top.add_component(Igniter(scenario))
     gis = top.add_component(GISInterface(scenario))
-    rothermel = RothermelModel(scenario)
+    rates = landscape_rates(scenario)
+    rothermel = RothermelModel(rates)
     rothermel.add_reply_ports(scenario.grid.rows * scenario.grid.cols)
     top.add_component(rothermel)
-    space = ForestCellSpace(scenario)
+    space = ForestCellSpace(scenario, rates)
     top.add_component(space)
     top.connect(igniter, Igniter.ignite, space, "ignite")
     top.connect(gis, GISInterface.weather, space, "weather")

@@ -7,8 +7,9 @@ import dataclasses
 from typing import Any
 
 from firedevs.devs import INFINITY, Atomic, InPort, Inputs, OutPort, Outputs, time_until
+from firedevs.forest.rates import LandscapeRates
 from firedevs.forest.scenario import Scenario
-from firedevs.forest.spread import SpreadAnswer, WeatherChange, decompose, spread_answer
+from firedevs.forest.spread import SiteClass, SpreadAnswer, WeatherChange
 
 
 @dataclasses.dataclass(frozen=True)
@@ -21,18 +22,22 @@ class IgnitionOrder:
 
 @dataclasses.dataclass(frozen=True)
 class SpreadRequest:
-    """A burning cell asking the Rothermel model for its spread under the weather it knows."""
+    """A burning cell asking the Rothermel model for its spread, with its own parameters (its site:
+    fuel, slope, aspect) under the weather it knows."""
 
     cell: int
+    site: SiteClass
     weather: WeatherChange
 
 
 @dataclasses.dataclass(frozen=True)
 class RatesTable:
-    """The 8 neighbour rates (m/s) of the landscape under a weather that came into force at ``time_s``."""
+    """The landscape's rates under the weather entry ``weather_index``, in force from ``time_s``:
+    row k of ``rates_mps`` (classes, 8) holds the rates (m/s) toward the 8 neighbours of site class k."""
 
     time_s: float
-    rates_mps: tuple[float, ...]
+    weather_index: int
+    rates_mps: Any
 
 
 class _Schedule(Atomic):
@@ -92,28 +97,37 @@ class RothermelModel(Atomic):
     Requests come from the cells of the coupled form on ``request``; each cell gets its answer on
     its own port of the ``reply`` array (``add_reply_ports``). Weather changes come on ``weather``
     and leave as a ``RatesTable`` on ``rates`` (the atomic form's cell space listens there).
-    Answers take no time: the state is the bag of work to send at the next instant.
+    Answers take no time: the state is the bag of work to send at the next instant. The fire
+    behaviour of every site class under every weather entry is computed once, when the model is
+    built (``rates.landscape_rates``), so that both forms read the same numbers.
     """
 
-    __slots__ = ("scenario", "reply_ports", "_answers")
+    __slots__ = ("landscape_rates", "reply_ports", "_answers")
     request = InPort(SpreadRequest)
     weather = InPort(WeatherChange)
     rates = OutPort(RatesTable)
 
-    def __init__(self, scenario: Scenario, name: str = "rothermel") -> None:
+    def __init__(self, landscape_rates: LandscapeRates, name: str = "rothermel") -> None:
         super().__init__(name, ())
-        self.scenario = scenario
+        self.landscape_rates = landscape_rates
         self.reply_ports: tuple[Any, ...] = ()
-        self._answers: dict[int, SpreadAnswer] = {}
+        self._answers: dict[tuple[int, int], SpreadAnswer] = {}
 
     def add_reply_ports(self, count: int) -> None:
         self.reply_ports = self.add_out_ports("reply", count, SpreadAnswer)
 
-    def answer(self, change: WeatherChange) -> SpreadAnswer:
-        """The spread under a weather change (computed once per change)."""
-        known = self._answers.get(change.index)
+    def answer(self, site: SiteClass, change: WeatherChange) -> SpreadAnswer:
+        """The spread of a site under a weather change (one shared answer per site class and change)."""
+        key = (change.index, site.index)
+        known = self._answers.get(key)
         if known is None:
-            known = self._answers[change.index] = spread_answer(self.scenario, change.entry)
+            table = self.landscape_rates
+            known = self._answers[key] = SpreadAnswer(
+                ros_max_mps=float(table.ros_max_mps[key]),
+                direction_deg=float(table.direction_deg[key]),
+                length_to_breadth=float(table.length_to_breadth[key]),
+                rates_mps=tuple(table.rates_mps[key].tolist()),
+            )
         return known
 
     def ta(self, s: tuple) -> float:
@@ -129,8 +143,8 @@ class RothermelModel(Atomic):
         out: dict[Any, list[Any]] = {}
         for item in s:
             if isinstance(item, WeatherChange):
-                table = RatesTable(item.time_s, decompose(self.answer(item)))
+                table = RatesTable(item.time_s, item.index, self.landscape_rates.rates_mps[item.index])
                 out.setdefault(RothermelModel.rates, []).append(table)
             else:
-                out.setdefault(self.reply_ports[item.cell], []).append(self.answer(item.weather))
+                out.setdefault(self.reply_ports[item.cell], []).append(self.answer(item.site, item.weather))
         return out

@@ -33,7 +33,8 @@ class _CoupledReader:
                 arrival[k] = state.arrival_s
         return arrival
 
-    def phases(self) -> np.ndarray:
+    def phases(self, time_s: float) -> np.ndarray:
+        """The map at ``time_s``, the time the simulation has reached."""
         phases = np.zeros(len(self.space.cells), dtype=np.uint8)
         for k, cell in enumerate(self.space.cells):
             state = cell.state
@@ -46,7 +47,8 @@ class _CoupledReader:
                 phases[k] = CellPhase.NONFLAMMABLE
         return phases
 
-    def end_time(self) -> float:
+    def end_time(self, time_s: float) -> float:
+        """Time of the last transition of a cell when the simulation has reached ``time_s``."""
         return max((cell.time_last for cell in self.space.cells), default=0.0)
 
 
@@ -63,17 +65,19 @@ class _AtomicReader:
     def arrival(self) -> np.ndarray:
         return self.state.arrival.astype(np.float64)
 
-    def phases(self) -> np.ndarray:
+    def phases(self, time_s: float) -> np.ndarray:
+        """The map at ``time_s``, the time the simulation has reached: a burning cell's sub-phase
+        counts the messages it has sent by then (the front skips those to burning neighbours)."""
         state = self.state
         phases = np.zeros(state.phase.shape, dtype=np.uint8)
         phases[state.phase == _front.NONFLAMMABLE] = CellPhase.NONFLAMMABLE
         phases[state.phase == _front.ASH] = CellPhase.ASH
-        burning = (state.phase >= _front.BURNING) & (state.phase < _front.ASH)
-        phases[burning] = _BURNING_BY_SENT[state.messages_sent()[burning]]
+        cells, sent, _ = state.messages_sent(time_s)
+        phases[cells] = _BURNING_BY_SENT[sent]
         return phases
 
-    def end_time(self) -> float:
-        return self.state.clock
+    def end_time(self, time_s: float) -> float:
+        return self.state.end_time_s(time_s)
 
 
 def build_model(scenario: Scenario, form: Form, precision: TimePrecision = TimePrecision.FLOAT64) -> tuple[Coupled, _CoupledReader | _AtomicReader]:
@@ -97,7 +101,7 @@ def _run(scenario: Scenario, form: Form, precision: TimePrecision) -> FireResult
         if report_time > until:
             break
         simulator.run(until=report_time)
-        snapshots[report_time] = reader.phases().reshape(shape)
+        snapshots[report_time] = reader.phases(report_time).reshape(shape)
     simulator.run(until=until)
     finished = time.perf_counter()
     arrival = reader.arrival().reshape(shape)
@@ -106,7 +110,7 @@ def _run(scenario: Scenario, form: Form, precision: TimePrecision) -> FireResult
         form=form,
         arrival_time_s=arrival,
         snapshots=snapshots,
-        end_time_s=float(reader.end_time()),
+        end_time_s=float(reader.end_time(until)),
         ignited_cells=int(np.count_nonzero(~np.isnan(arrival))),
         wall_s=finished - started,
         simulate_s=finished - built,

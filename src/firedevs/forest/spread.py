@@ -1,4 +1,4 @@
-"""What both forms compute alike: the spread answer of a cell, its 8 neighbour rates, and delays.
+"""What both forms compute alike: a cell's site and spread answer, distances and delays.
 
 Both forms call these same functions, in the same order of operations, so that they give the
 same arrival times to the last bits: a message toward neighbour i leaves at
@@ -9,12 +9,10 @@ change and ``distance_i`` the distance still to go at ``t_ref`` (the spec's eqs.
 from __future__ import annotations
 
 import dataclasses
-import functools
 import math
 
-from firedevs.errors import InvalidInputError
-from firedevs.fire import NEIGHBOUR_OFFSETS, neighbour_distances_m, neighbour_rates, surface_fire
-from firedevs.forest.scenario import Scenario, WeatherEntry
+from firedevs.fire import NEIGHBOUR_OFFSETS, neighbour_distances_m
+from firedevs.forest.scenario import WeatherEntry
 
 #: (d_row, d_col) of the neighbours N, NE, E, SE, S, SW, W, NW.
 OFFSETS = NEIGHBOUR_OFFSETS
@@ -23,12 +21,25 @@ OPPOSITE = (4, 5, 6, 7, 0, 1, 2, 3)
 
 
 @dataclasses.dataclass(frozen=True)
+class SiteClass:
+    """A cell's own parameters as the GIS interface gives them: its fuel model code, slope and aspect
+    (``index``: the row of its class in the landscape's rates table). One object per class."""
+
+    index: int
+    fuel_code: int
+    slope_deg: float
+    aspect_deg: float
+
+
+@dataclasses.dataclass(frozen=True)
 class SpreadAnswer:
-    """What the Rothermel model answers a cell: the head fire's rate, direction and ellipse ratio."""
+    """What the Rothermel model answers a cell: the head fire's rate, direction and ellipse ratio,
+    and the rates (m/s) toward N, NE, E, SE, S, SW, W, NW (spec eqs. 1-2)."""
 
     ros_max_mps: float
     direction_deg: float
     length_to_breadth: float
+    rates_mps: tuple[float, ...]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -41,33 +52,6 @@ class WeatherChange:
     @property
     def time_s(self) -> float:
         return self.entry.time_s
-
-
-def spread_answer(scenario: Scenario, weather: WeatherEntry) -> SpreadAnswer:
-    """Rothermel's answer for the scenario's fuel, moisture and terrain under ``weather``."""
-    fire = surface_fire(
-        scenario.fuel_model,
-        scenario.moisture,
-        weather.wind_speed_mps,
-        weather.wind_from_deg,
-        scenario.terrain.slope_deg,
-        scenario.terrain.aspect_deg,
-        scenario.spread_options(),
-    )
-    answer = SpreadAnswer(float(fire.ros_max_mps), float(fire.direction_deg), float(fire.length_to_breadth))
-    if not all(math.isfinite(value) for value in dataclasses.astuple(answer)):
-        raise InvalidInputError(
-            f"the weather at {weather.time_s:g} s (wind {weather.wind_speed_mps:g} m/s from "
-            f"{weather.wind_from_deg:g} deg) gives no finite spread: {answer}"
-        )
-    return answer
-
-
-@functools.lru_cache(maxsize=4096)
-def decompose(answer: SpreadAnswer) -> tuple[float, ...]:
-    """The rates (m/s) toward N, NE, E, SE, S, SW, W, NW (spec eqs. 1 and 2)."""
-    rates = neighbour_rates(answer.ros_max_mps, answer.direction_deg, answer.length_to_breadth)
-    return tuple(float(rate) for rate in rates)
 
 
 def distances_m(cell_size_m: float) -> tuple[float, ...]:
