@@ -1,6 +1,6 @@
 """The generic closure under coupling (firedevs.devs.closure) applied to the coupled ForestCellSpace
 gives the same fire as both forms of the model: closed alone, closed with everything around it,
-and closed twice (the closure of a model that holds a closure)."""
+and closed twice (the closure of a model that holds a closure), on uniform and heterogeneous landscapes."""
 
 from __future__ import annotations
 
@@ -19,6 +19,7 @@ from firedevs.forest.components import GISInterface, Igniter, RothermelModel
 from firedevs.forest.rates import landscape_rates
 from firedevs.forest.run import simulate
 from firedevs.forest.scenario import Form, Grid, Ignition, Scenario, Terrain, WeatherEntry
+from firedevs.gis import Landscape, SlopeUnits
 
 # The closed model computes the same t_ref + distance / rate as the cells; its own clock sums
 # time advances in another order than the simulator's (see the closure module's note on
@@ -96,6 +97,23 @@ SCENARIOS = {
     "fm3-lw": tiny_scenario(
         fuel_model=3, length_to_breadth=2.5, ignitions=(Ignition(0, 4, 1.0), Ignition(3, 0, 1.0), Ignition(1, 3, 1.0))
     ),
+    # A heterogeneous 5 x 6 landscape: grass, shrub and timber fuels, a road (no fuel, NB1), integer
+    # slopes and aspects, a wind shift and two ignitions.
+    "patchwork": Scenario(
+        name="patchwork",
+        landscape=Landscape(
+            fuel=np.array([[1, 1, 3, 3, 8, 8], [1, 1, 3, 3, 8, 8], [-1, 91, -1, 91, -1, 91],
+                           [122, 122, 102, 102, 165, 165], [122, 10, 10, 102, 165, 2]], dtype=np.int16),
+            slope=np.array([[0, 5, 10, 15, 20, 25], [0, 5, 10, 15, 20, 25], [0] * 6, [30, 20, 10, 0, 10, 20],
+                            [40, 30, 20, 10, 0, 5]], dtype=np.int16),
+            aspect_deg=np.array([[0, 45, 90, 135, 180, 225], [270, 315, 0, 45, 90, 135], [0] * 6,
+                                 [180, 180, 200, 220, 240, 260], [90, 90, 90, 90, 90, 90]], dtype=np.int16),
+            slope_units=SlopeUnits.DEGREES, cell_size_m=3.0,
+        ),
+        moisture=FuelMoisture(0.05, 0.06, 0.07, 0.8, 1.0),
+        weather=(WeatherEntry(0.0, 2.0, 270.0), WeatherEntry(6.0, 3.0, 10.0)),
+        ignitions=(Ignition(0, 0, 0.0), Ignition(4, 5, 1.5)),
+    ),  # fmt: skip
 }
 EACH_SCENARIO = pytest.mark.parametrize("name", SCENARIOS, ids=str)
 
