@@ -5,27 +5,26 @@ Per cell the model keeps its arrival time (float64, or float32) and one byte of 
 (``rates.py``), which gives the row of the cell's rates and delays in the tables of the weather in
 force.
 
-The front is a binary min-heap over the burning cells, one entry per cell, keyed by the time of
-the cell's next event. Why a heap over cells: with per-cell rates the messages toward one
-direction no longer leave in the order their cells were ignited, so no fixed set of FIFO queues
-can be sorted (the eight queues of the uniform model gave 6,234 wrong cells of 6,400 on an
-80 x 80 patchwork); a heap is exact whatever the rates, and one entry per cell (not per message)
-keeps it small and lets a cell's eight departures be recomputed from its class instead of stored.
-A calendar or radix queue would pay only with a known spread of delays, which a patchwork of
-fuels from grass to timber litter does not have.
+The front is a 4-ary min-heap over burning cells, one entry per cell, keyed by the time of the
+cell's next *useful* message: its earliest departure, after the current time, toward a neighbour
+still unburned. Popping it ignites the unburned neighbours due then and re-keys the cell. Why a
+heap over cells: with per-cell rates the messages toward one direction no longer leave in the
+order their cells were ignited, so no fixed set of FIFO queues can be sorted (the eight queues of
+the uniform model gave 6,234 wrong cells of 6,400 on an 80 x 80 patchwork); a heap is exact
+whatever the rates, and one entry per cell (not per message) keeps it small and lets a cell's
+eight departures be recomputed from its class instead of stored. A calendar or radix queue pays
+only with a known spread of delays, which a patchwork of fuels from grass to timber litter does
+not have. Four children per node halve the depth of a binary heap; the four keys share a cache line.
 
-A cell's event is one of:
-
-* a *useful* message: the earliest departure, after the current time, toward a neighbour still
-  unburned; its neighbours reached at that time are ignited;
-* its *last* message, when no useful one is left: the cell turns to Ash.
-
-Messages toward neighbours already burning, burnt or nonflammable are skipped: such a message
-changes nothing but the count of messages sent, which the maps show, and that count is exact
-without the events: a burning cell has sent, at time t, the messages whose departure is at or
-before t (``messages_sent``). A neighbour once ignited is never unburned again, so a skip decided
-now stays right. The cell stays on the heap until its last departure, so the time it turns to
-Ash, and the model's end time, are those of the modular form.
+Messages toward neighbours already burning, burnt or nonflammable are never events: such a
+message changes nothing but the count of messages sent, which the maps show, and that count is
+exact without the events: a burning cell has sent, at time t, the messages whose departure is at
+or before t (``messages_sent``). A neighbour once ignited is never unburned again, so a skip
+decided now stays right. A cell with no useful message left *smoulders*: it leaves the heap for an
+unordered list, still burning, and turns to Ash at its last departure, which ``settle`` applies
+when the time is known to have passed it (a map, the end, or a full list); the model's end time
+counts these transitions too (``end_time_s`` in ``cellspace.py``). So a cell costs about two heap
+events, not eight.
 
 A departure is ``t_ref + distance / rate`` as in ``spread.py``, operation for operation: for a cell
 ignited under the weather in force, ``t_ref`` is its ignition and ``distance / rate`` the class's
@@ -33,6 +32,9 @@ delay (the same float64 division); after a weather change (``change_rates``, spe
 entry keeps, per direction, the distance still to go at the change (``aux_val``), or, for a
 message already gone, its departure (bit set in ``aux_done``). Entries carry their own float64
 ``t_ref``, so that storing arrival times in float32 rounds the output and never the fire.
+
+Compiled without numba's runtime (``_nrt=False``): the front allocates nothing, and the runtime's
+atomic reference counts on the arrays handed between the inlined helpers took half the time.
 """
 
 from __future__ import annotations
@@ -45,22 +47,29 @@ NONFLAMMABLE = 1
 BURNING = 2
 ASH = 3
 
-#: Status of a run: it stopped at the time limit, or the heap must grow before it can go on.
+#: Status of a run: it stopped at the time limit, or the heap or the smouldering list must grow.
 DONE = 0
 NEED_ROOM = 1
 
-#: counters[SIZE]: entries on the heap; [IGNITED]: cells ignited; [LARGEST]: largest heap size so far.
+#: counters[SIZE]: heap entries; [IGNITED]: cells ignited; [LARGEST]: most burning cells at once
+#: (heap and smouldering); [SMOULDERING]: entries of the smouldering list.
 SIZE = 0
 IGNITED = 1
 LARGEST = 2
+SMOULDERING = 3
+COUNTERS = 4
 
 _D_ROW = np.array([-1, -1, 0, 1, 1, 1, 0, -1], dtype=np.int64)
 _D_COL = np.array([0, 1, 1, 1, 0, -1, -1, -1], dtype=np.int64)
 
+_JIT = {"cache": True, "_nrt": False}
+_INLINE = {"cache": True, "inline": "always", "_nrt": False}
 
-@njit(cache=True, inline="always")
-def _departure(i, k, t_ref, aux, delays, rates, aux_val, aux_done):
+
+@njit(**_INLINE)
+def _departure(i, k, t_ref, aux, tables):
     """When the message of a cell of class ``k`` toward direction ``i`` leaves (spec eqs. 4 and 5)."""
+    delays, rates, aux_val, aux_done = tables
     if aux < 0:
         return t_ref + delays[k, i]
     if aux_done[aux] >> i & 1:
@@ -69,36 +78,33 @@ def _departure(i, k, t_ref, aux, delays, rates, aux_val, aux_done):
     return t_ref + aux_val[aux, i] / rate if rate > 0.0 else np.inf
 
 
-@njit(cache=True, inline="always")
-def _next_key(cell, t_ref, aux, t, strict, rows, cols, phase, classes, delays, rates, aux_val, aux_done):
-    """Time of the cell's next event after ``t`` (at or after, unless ``strict``): its earliest
-    departure toward an unburned neighbour, else its last departure; -inf if it has none left."""
+@njit(**_INLINE)
+def _next(cell, t_ref, aux, t, strict, rows, cols, phase, classes, tables):
+    """(earliest departure after ``t``, or at ``t`` unless ``strict``, toward an unburned neighbour
+    (inf if none), last departure of all (-inf if the cell has no neighbour))."""
     row = cell // cols
     col = cell - row * cols
     k = classes[cell]
-    best = np.inf
+    useful = np.inf
     last = -np.inf
     for i in range(8):
         r = row + _D_ROW[i]
         c = col + _D_COL[i]
         if 0 <= r < rows and 0 <= c < cols:
-            dep = _departure(i, k, t_ref, aux, delays, rates, aux_val, aux_done)
+            dep = _departure(i, k, t_ref, aux, tables)
             if dep > last:
                 last = dep
-            if dep < best and (dep > t or (not strict and dep == t)) and phase[r * cols + c] == UNBURNED:
-                best = dep
-    if best < np.inf:
-        return best
-    if last > t or (not strict and last == t):
-        return last
-    return -np.inf
+            if dep < useful and (dep > t or (not strict and dep == t)) and phase[r * cols + c] == UNBURNED:
+                useful = dep
+    return useful, last
 
 
-@njit(cache=True, inline="always")
-def _sift_up(pos, h_key, h_tref, h_cell, h_aux):
+@njit(**_INLINE)
+def _sift_up(pos, heap):
+    h_key, h_tref, h_cell, h_aux = heap
     key, tref, cell, aux = h_key[pos], h_tref[pos], h_cell[pos], h_aux[pos]
     while pos > 0:
-        parent = (pos - 1) >> 1
+        parent = (pos - 1) >> 2
         if h_key[parent] <= key:
             break
         h_key[pos], h_tref[pos], h_cell[pos], h_aux[pos] = h_key[parent], h_tref[parent], h_cell[parent], h_aux[parent]
@@ -106,65 +112,87 @@ def _sift_up(pos, h_key, h_tref, h_cell, h_aux):
     h_key[pos], h_tref[pos], h_cell[pos], h_aux[pos] = key, tref, cell, aux
 
 
-@njit(cache=True, inline="always")
-def _sift_down(pos, size, h_key, h_tref, h_cell, h_aux):
+@njit(**_INLINE)
+def _sift_down(pos, size, heap):
+    h_key, h_tref, h_cell, h_aux = heap
     key, tref, cell, aux = h_key[pos], h_tref[pos], h_cell[pos], h_aux[pos]
     while True:
-        child = 2 * pos + 1
-        if child >= size:
+        first = 4 * pos + 1
+        if first >= size:
             break
-        if child + 1 < size and h_key[child + 1] < h_key[child]:
-            child += 1
-        if h_key[child] >= key:
+        child = first
+        best = h_key[first]
+        for other in range(first + 1, min(first + 4, size)):
+            if h_key[other] < best:
+                best = h_key[other]
+                child = other
+        if best >= key:
             break
-        h_key[pos], h_tref[pos], h_cell[pos], h_aux[pos] = h_key[child], h_tref[child], h_cell[child], h_aux[child]
+        h_key[pos], h_tref[pos], h_cell[pos], h_aux[pos] = best, h_tref[child], h_cell[child], h_aux[child]
         pos = child
     h_key[pos], h_tref[pos], h_cell[pos], h_aux[pos] = key, tref, cell, aux
 
 
-@njit(cache=True)
-def heapify(size, h_key, h_tref, h_cell, h_aux):
-    for pos in range(size // 2 - 1, -1, -1):
-        _sift_down(pos, size, h_key, h_tref, h_cell, h_aux)
+@njit(**_INLINE)
+def _count_burning(counters):
+    burning = counters[SIZE] + counters[SMOULDERING]
+    if burning > counters[LARGEST]:
+        counters[LARGEST] = burning
 
 
-@njit(cache=True, inline="always")
-def ignite(cell, t, rows, cols, arrival, phase, classes, delays, rates, aux_val, aux_done,
-           h_key, h_tref, h_cell, h_aux, counters):  # fmt: skip
-    """Ignite ``cell`` at ``t`` if it is unburned (the heap must have room for one entry)."""
+@njit(**_INLINE)
+def _place(cell, t_ref, aux, useful, last, t, phase, heap, smoulder, counters):
+    """A cell not on the heap goes where its next event says: the heap, the smouldering list, or Ash."""
+    if useful < np.inf:
+        size = counters[SIZE]
+        heap[0][size], heap[1][size], heap[2][size], heap[3][size] = useful, t_ref, cell, aux
+        _sift_up(size, heap)
+        counters[SIZE] = size + 1
+    elif last > t:
+        n = counters[SMOULDERING]
+        smoulder[0][n], smoulder[1][n], smoulder[2][n], smoulder[3][n] = last, t_ref, cell, aux
+        counters[SMOULDERING] = n + 1
+    else:
+        phase[cell] = ASH  # every message gone (or a cell with no neighbour): nothing left to send
+    _count_burning(counters)
+
+
+@njit(**_INLINE)
+def ignite(cell, t, rows, cols, arrival, phase, classes, tables, heap, smoulder, counters):
+    """Ignite ``cell`` at ``t`` if it is unburned (the heap and the list must have room for one entry)."""
     if phase[cell] != UNBURNED:
         return
     arrival[cell] = t
     counters[IGNITED] += 1
     phase[cell] = BURNING
-    key = _next_key(cell, t, -1, t, False, rows, cols, phase, classes, delays, rates, aux_val, aux_done)
-    if key == -np.inf:
-        phase[cell] = ASH  # a cell with no neighbour has nothing to send
-        return
-    size = counters[SIZE]
-    h_key[size], h_tref[size], h_cell[size], h_aux[size] = key, t, cell, -1
-    _sift_up(size, h_key, h_tref, h_cell, h_aux)
-    counters[SIZE] = size + 1
-    if size + 1 > counters[LARGEST]:
-        counters[LARGEST] = size + 1
+    useful, last = _next(cell, t, -1, t, False, rows, cols, phase, classes, tables)
+    _place(cell, t, -1, useful, last, t, phase, heap, smoulder, counters)
 
 
-@njit(cache=True)
-def run_events(t_limit, at_least_one, rows, cols, arrival, phase, classes, delays, rates, aux_val, aux_done,
-               h_key, h_tref, h_cell, h_aux, counters, result):  # fmt: skip
+@njit(**_JIT)
+def ignite_cell(cell, t, rows, cols, arrival, phase, classes, tables, heap, smoulder, counters):
+    """``ignite`` for the igniter's orders (called from Python)."""
+    ignite(cell, t, rows, cols, arrival, phase, classes, tables, heap, smoulder, counters)
+
+
+@njit(**_JIT)
+def run_events(t_limit, at_least_one, rows, cols, arrival, phase, classes, tables, heap, smoulder, counters,
+               result):  # fmt: skip
     """Run every event before ``t_limit`` (and, with ``at_least_one``, the next one whatever its
-    time). ``result`` gets [events run, time of the last]. Returns DONE, or NEED_ROOM when the
-    heap might overflow."""
-    capacity = h_key.shape[0]
+    time). ``result`` gets [events run, time of the last]. Returns DONE, or NEED_ROOM when the heap
+    or the smouldering list might overflow."""
+    h_key, h_tref, h_cell, h_aux = heap
+    heap_capacity = h_key.shape[0]
+    smoulder_capacity = smoulder[0].shape[0]
     sent = 0
-    last = -np.inf
+    last_event = -np.inf
     while counters[SIZE] > 0:
         t = h_key[0]
-        if t == np.inf or (t >= t_limit and not (at_least_one and sent == 0)):
+        if t >= t_limit and not (at_least_one and sent == 0):
             break
-        if counters[SIZE] + 8 > capacity:
+        if counters[SIZE] + 8 > heap_capacity or counters[SMOULDERING] + 9 > smoulder_capacity:
             result[0] = sent
-            result[1] = last
+            result[1] = last_event
             return NEED_ROOM
         cell, t_ref, aux = h_cell[0], h_tref[0], h_aux[0]
         row = cell // cols
@@ -175,70 +203,100 @@ def run_events(t_limit, at_least_one, rows, cols, arrival, phase, classes, delay
             c = col + _D_COL[i]
             if 0 <= r < rows and 0 <= c < cols:
                 neighbour = r * cols + c
-                if phase[neighbour] == UNBURNED and _departure(i, k, t_ref, aux, delays, rates, aux_val,
-                                                               aux_done) == t:  # fmt: skip
+                if phase[neighbour] == UNBURNED and _departure(i, k, t_ref, aux, tables) == t:
                     # New entries have keys >= t: the cell being run stays at the top.
-                    ignite(neighbour, t, rows, cols, arrival, phase, classes, delays, rates, aux_val, aux_done,
-                           h_key, h_tref, h_cell, h_aux, counters)  # fmt: skip
-        key = _next_key(cell, t_ref, aux, t, True, rows, cols, phase, classes, delays, rates, aux_val, aux_done)
-        size = counters[SIZE]
-        if key == -np.inf:
-            phase[cell] = ASH
-            size -= 1
+                    ignite(neighbour, t, rows, cols, arrival, phase, classes, tables, heap, smoulder, counters)
+        useful, last = _next(cell, t_ref, aux, t, True, rows, cols, phase, classes, tables)
+        if useful < np.inf:
+            h_key[0] = useful
+            _sift_down(0, counters[SIZE], heap)
+        else:
+            size = counters[SIZE] - 1
             h_key[0], h_tref[0], h_cell[0], h_aux[0] = h_key[size], h_tref[size], h_cell[size], h_aux[size]
             counters[SIZE] = size
-        else:
-            h_key[0] = key
-        _sift_down(0, size, h_key, h_tref, h_cell, h_aux)
+            _sift_down(0, size, heap)
+            _place(cell, t_ref, aux, useful, last, t, phase, heap, smoulder, counters)
         sent += 1
-        last = t
+        last_event = t
     result[0] = sent
-    result[1] = last
+    result[1] = last_event
     return DONE
 
 
-@njit(cache=True)
-def change_rates(t_change, distances, old_delays, old_rates, old_val, old_done, new_delays, new_rates, new_val,
-                 new_done, rows, cols, phase, classes, h_key, h_tref, h_cell, h_aux, size):  # fmt: skip
+@njit(**_JIT)
+def settle(t, phase, smoulder, counters, marks):
+    """Smouldering cells whose last message has left by ``t`` turn to Ash; ``marks[0]`` keeps the
+    latest such time (a transition of the model)."""
+    s_last, s_tref, s_cell, s_aux = smoulder
+    n = counters[SMOULDERING]
+    j = 0
+    while j < n:
+        if s_last[j] <= t and s_last[j] < np.inf:  # a message that never leaves keeps its cell burning
+            phase[s_cell[j]] = ASH
+            if s_last[j] > marks[0]:
+                marks[0] = s_last[j]
+            n -= 1
+            s_last[j], s_tref[j], s_cell[j], s_aux[j] = s_last[n], s_tref[n], s_cell[n], s_aux[n]
+        else:
+            j += 1
+    counters[SMOULDERING] = n
+
+
+@njit(**_INLINE)
+def _keep_distances(e, t_change, cell, t_ref, aux, distances, rows, cols, classes, old_tables, new_val, new_done):
+    """Row ``e`` of the new distances of an entry at a weather change (spec eq. 5)."""
+    old_rates, old_val = old_tables[1], old_tables[2]
+    row = cell // cols
+    col = cell - row * cols
+    k = classes[cell]
+    done = 0
+    for i in range(8):
+        r = row + _D_ROW[i]
+        c = col + _D_COL[i]
+        if 0 <= r < rows and 0 <= c < cols:
+            dep = _departure(i, k, t_ref, aux, old_tables)
+            if dep <= t_change:  # gone at or before the change (the modular cell sends it first)
+                done |= 1 << i
+                new_val[e, i] = dep
+            else:
+                dist = distances[i] if aux < 0 else old_val[aux, i]
+                left = dist - old_rates[k, i] * (t_change - t_ref)
+                new_val[e, i] = left if left > 0.0 else 0.0
+    new_done[e] = done
+
+
+@njit(**_JIT)
+def change_rates(t_change, distances, old_tables, new_tables, rows, cols, phase, classes, heap, smoulder,
+                 new_heap, new_smoulder, cells, counters, marks):  # fmt: skip
     """A weather change at ``t_change``: each message not yet gone keeps the distance still to go
-    (spec eq. 5) and goes on at the new rate. Entry e's distances go to row e of ``new_val``."""
-    for e in range(size):
-        cell, t_ref, aux = h_cell[e], h_tref[e], h_aux[e]
-        row = cell // cols
-        col = cell - row * cols
-        k = classes[cell]
-        done = 0
-        for i in range(8):
-            r = row + _D_ROW[i]
-            c = col + _D_COL[i]
-            if 0 <= r < rows and 0 <= c < cols:
-                dep = _departure(i, k, t_ref, aux, old_delays, old_rates, old_val, old_done)
-                if dep <= t_change:  # gone at or before the change (the modular cell sends it first)
-                    done |= 1 << i
-                    new_val[e, i] = dep
-                else:
-                    dist = distances[i] if aux < 0 else old_val[aux, i]
-                    left = dist - old_rates[k, i] * (t_change - t_ref)
-                    new_val[e, i] = left if left > 0.0 else 0.0
-        new_done[e] = done
-        h_aux[e] = e
-        h_tref[e] = t_change
-    for e in range(size):
-        key = _next_key(h_cell[e], t_change, e, t_change, False, rows, cols, phase, classes, new_delays, new_rates,
+    (spec eq. 5) and goes on at the new rate. Every burning cell (heap and smouldering list, whose
+    cells ``cells`` has room for) gets row e of the new tables' distances and is placed anew in
+    ``new_heap`` and ``new_smoulder``; the counters then describe those."""
+    new_val, new_done = new_tables[2], new_tables[3]
+    e = 0
+    for j in range(counters[SIZE]):
+        _keep_distances(e, t_change, heap[2][j], heap[1][j], heap[3][j], distances, rows, cols, classes, old_tables,
                         new_val, new_done)  # fmt: skip
-        h_key[e] = key if key != -np.inf else t_change  # nothing left to send: Ash at the change
-    heapify(size, h_key, h_tref, h_cell, h_aux)
+        cells[e] = heap[2][j]
+        e += 1
+    for j in range(counters[SMOULDERING]):
+        _keep_distances(e, t_change, smoulder[2][j], smoulder[1][j], smoulder[3][j], distances, rows, cols, classes,
+                        old_tables, new_val, new_done)  # fmt: skip
+        cells[e] = smoulder[2][j]
+        e += 1
+    counters[SIZE] = 0
+    counters[SMOULDERING] = 0
+    for j in range(e):
+        useful, last = _next(cells[j], t_change, j, t_change, False, rows, cols, phase, classes, new_tables)
+        if useful == np.inf and last <= t_change and last > marks[0]:
+            marks[0] = last  # its last message left at the change: Ash then
+        _place(cells[j], t_change, j, useful, last, t_change, phase, new_heap, new_smoulder, counters)
 
 
-@njit(cache=True)
-def messages_sent(t, rows, cols, classes, delays, rates, aux_val, aux_done, h_tref, h_cell, h_aux, size,
-                  out_cells, out_sent):  # fmt: skip
-    """For each burning cell (heap entry), how many of its 8 messages have left by ``t``, a message
-    to outside the grid counting as sent (as in the modular form). Returns the time the last of
-    them left (-inf if none): the skipped messages are transitions of the modular form too."""
-    latest = -np.inf
-    for e in range(size):
-        cell, t_ref, aux = h_cell[e], h_tref[e], h_aux[e]
+@njit(**_INLINE)
+def _sent_by(t, rows, cols, classes, tables, s_tref, s_cell, s_aux, count, out_cells, out_sent, e, latest):
+    for j in range(count):
+        t_ref, cell, aux = s_tref[j], s_cell[j], s_aux[j]
         row = cell // cols
         col = cell - row * cols
         k = classes[cell]
@@ -249,11 +307,25 @@ def messages_sent(t, rows, cols, classes, delays, rates, aux_val, aux_done, h_tr
             if not (0 <= r < rows and 0 <= c < cols):
                 sent += 1
             else:
-                dep = _departure(i, k, t_ref, aux, delays, rates, aux_val, aux_done)
+                dep = _departure(i, k, t_ref, aux, tables)
                 if dep <= t and dep < np.inf:  # a message that never leaves is not sent, even at t = inf
                     sent += 1
                     if dep > latest:
                         latest = dep
         out_cells[e] = cell
         out_sent[e] = sent
+        e += 1
+    return e, latest
+
+
+@njit(**_JIT)
+def messages_sent(t, rows, cols, classes, tables, heap, smoulder, counters, out_cells, out_sent):
+    """For each burning cell (heap, then smouldering list), how many of its 8 messages have left by
+    ``t``, a message to outside the grid counting as sent (as in the modular form). Returns the
+    time the last of them left (-inf if none): the skipped messages are transitions of the
+    modular form too."""
+    e, latest = _sent_by(t, rows, cols, classes, tables, heap[1], heap[2], heap[3], counters[SIZE], out_cells,
+                         out_sent, 0, -np.inf)  # fmt: skip
+    e, latest = _sent_by(t, rows, cols, classes, tables, smoulder[1], smoulder[2], smoulder[3],
+                         counters[SMOULDERING], out_cells, out_sent, e, latest)  # fmt: skip
     return latest

@@ -33,11 +33,12 @@ class TimePrecision(enum.Enum):
 
 
 class CellSpaceState:
-    """The state of the ForestCellSpace atomic: per-cell arrays, the rates tables and the front's heap."""
+    """The state of the ForestCellSpace atomic: per-cell arrays, the rates tables of the weather in
+    force and the front (a heap and a list of smouldering cells, see ``_front``)."""
 
     __slots__ = (
-        "rows", "cols", "landscape_rates", "weather_index", "delays", "rates", "arrival", "phase", "classes",
-        "aux_val", "aux_done", "h_key", "h_tref", "h_cell", "h_aux", "counters", "clock", "result",
+        "rows", "cols", "landscape_rates", "weather_index", "arrival", "phase", "classes", "tables",
+        "heap", "smoulder", "counters", "marks", "clock", "result",
     )  # fmt: skip
 
     def __init__(self, scenario: Scenario, landscape_rates: LandscapeRates, precision: TimePrecision) -> None:
@@ -47,100 +48,130 @@ class CellSpaceState:
         self.classes = landscape_rates.classes
         count = max(landscape_rates.class_count, 1)
         self.weather_index = -1
-        self.rates = np.zeros((count, 8))  # no spread until the Rothermel model's first table comes
-        self.delays = np.full((count, 8), np.inf)
+        # (delays, rates, distances kept at the last change, their done bits): no spread until the
+        # Rothermel model's first table comes.
+        self.tables = (np.full((count, 8), np.inf), np.zeros((count, 8)), np.zeros((0, 8)), np.zeros(0, np.uint8))
         self.arrival = np.full(rows * cols, np.nan, dtype=np.dtype(precision.value))
         self.phase = np.zeros(rows * cols, dtype=np.uint8)
         self.phase[landscape_rates.nonflammable()] = _front.NONFLAMMABLE
-        self.counters = np.zeros(3, dtype=np.int64)
+        self.counters = np.zeros(_front.COUNTERS, dtype=np.int64)
+        self.marks = np.full(1, -math.inf)  # latest time a smouldering cell turned to Ash
         self.result = np.zeros(2)
         self.clock = 0.0
-        self.aux_val = np.zeros((0, 8))
-        self.aux_done = np.zeros(0, dtype=np.uint8)
-        # The heap holds the burning cells, which grow with the fire's perimeter, not its area.
+        # The front grows with the fire's perimeter, not its area.
         capacity = 2 * (rows + cols) + 16
-        self.h_key = np.full(capacity, np.inf)
-        self.h_tref = np.zeros(capacity)
-        self.h_cell = np.zeros(capacity, dtype=np.int64)
-        self.h_aux = np.zeros(capacity, dtype=np.int64)
+        self.heap = _entries(capacity)
+        self.smoulder = _entries(capacity)
 
     @property
     def size(self) -> int:
+        """Burning cells with a useful message left (heap entries)."""
         return int(self.counters[_front.SIZE])
 
-    def make_room(self) -> None:
-        """Double the heap's capacity, one array at a time, so that one old copy is alive at once."""
-        capacity = 2 * self.h_key.shape[0]
-        for name in ("h_key", "h_tref", "h_cell", "h_aux"):
-            old = getattr(self, name)
-            new = np.full(capacity, np.inf) if name == "h_key" else np.zeros(capacity, dtype=old.dtype)
-            new[: old.shape[0]] = old
-            setattr(self, name, new)
-            del old
+    @property
+    def burning(self) -> int:
+        """Burning cells: on the heap or smouldering."""
+        return int(self.counters[_front.SIZE] + self.counters[_front.SMOULDERING])
+
+    def make_room(self, time_s: float) -> None:
+        """Settle the smouldering cells up to ``time_s`` (a time the run has reached), then double
+        whichever of the heap and the list is more than half full."""
+        self.settle(time_s)
+        if 2 * (self.counters[_front.SIZE] + 8) > self.heap[0].shape[0]:
+            self.heap = _grown(self.heap)
+        if 2 * (self.counters[_front.SMOULDERING] + 9) > self.smoulder[0].shape[0]:
+            self.smoulder = _grown(self.smoulder)
+
+    def settle(self, time_s: float) -> None:
+        _front.settle(time_s, self.phase, self.smoulder, self.counters, self.marks)
 
     @property
     def next_event_s(self) -> float:
-        return float(self.h_key[0]) if self.size else math.inf
-
-    def _tables(self) -> tuple[np.ndarray, ...]:
-        return (self.rows, self.cols, self.arrival, self.phase, self.classes, self.delays, self.rates,
-                self.aux_val, self.aux_done, self.h_key, self.h_tref, self.h_cell, self.h_aux, self.counters)  # fmt: skip
+        return float(self.heap[0][0]) if self.size else math.inf
 
     def ignite(self, cell: int, time_s: float) -> None:
-        if self.size + 1 > self.h_key.shape[0]:
-            self.make_room()
-        _front.ignite(cell, time_s, *self._tables())
+        if self.size + 1 > self.heap[0].shape[0] or self.counters[_front.SMOULDERING] + 1 > self.smoulder[0].shape[0]:
+            self.make_room(-math.inf)
+        _front.ignite_cell(cell, time_s, self.rows, self.cols, self.arrival, self.phase, self.classes, self.tables,
+                           self.heap, self.smoulder, self.counters)  # fmt: skip
 
     def run(self, t_limit: float, at_least_one: bool) -> tuple[int, float]:
         """Run the front's events before ``t_limit``; (events run, time of the last one)."""
         sent, last = 0, -math.inf
         while True:
-            status = _front.run_events(t_limit, at_least_one and sent == 0, *self._tables(), self.result)
+            status = _front.run_events(
+                t_limit, at_least_one and sent == 0, self.rows, self.cols, self.arrival, self.phase, self.classes,
+                self.tables, self.heap, self.smoulder, self.counters, self.result,
+            )  # fmt: skip
             if self.result[0]:
                 sent += int(self.result[0])
                 last = float(self.result[1])
             if status == _front.DONE:
                 return sent, last
-            self.make_room()
+            self.make_room(last)
 
     def change_weather(self, time_s: float, weather_index: int) -> None:
         """The weather entry ``weather_index`` comes into force at ``time_s`` (spec eq. 5)."""
-        tables = self.landscape_rates
-        rates = tables.rates_mps[weather_index] if tables.class_count else self.rates
-        delays = tables.delays_s(weather_index) if tables.class_count else self.delays
-        size = self.size
-        aux_val, aux_done = np.empty((size, 8)), np.zeros(size, dtype=np.uint8)
-        _front.change_rates(time_s, tables.distances_m, self.delays, self.rates, self.aux_val, self.aux_done,
-                            delays, rates, aux_val, aux_done, self.rows, self.cols, self.phase, self.classes,
-                            self.h_key, self.h_tref, self.h_cell, self.h_aux, size)  # fmt: skip
-        self.rates, self.delays, self.aux_val, self.aux_done = rates, delays, aux_val, aux_done
+        self.settle(time_s)
+        table = self.landscape_rates
+        burning = self.burning
+        if table.class_count:
+            delays, rates = table.delays_s(weather_index), table.rates_mps[weather_index]
+        else:
+            delays, rates = self.tables[0], self.tables[1]
+        new_tables = (delays, rates, np.empty((burning, 8)), np.zeros(burning, dtype=np.uint8))
+        capacity = max(self.heap[0].shape[0], self.smoulder[0].shape[0], burning + 16)
+        heap, smoulder = _entries(capacity), _entries(capacity)
+        _front.change_rates(time_s, table.distances_m, self.tables, new_tables, self.rows, self.cols, self.phase,
+                            self.classes, self.heap, self.smoulder, heap, smoulder, np.empty(burning, np.int64),
+                            self.counters, self.marks)  # fmt: skip
+        self.tables, self.heap, self.smoulder = new_tables, heap, smoulder
         self.weather_index = weather_index
 
     def messages_sent(self, time_s: float) -> tuple[np.ndarray, np.ndarray, float]:
-        """(cells, messages sent by ``time_s``) of the burning cells, a message to outside the grid
-        counting as sent, and the time the last of these messages left (-inf if none)."""
-        size = self.size
-        cells, sent = np.empty(size, dtype=np.int64), np.empty(size, dtype=np.int64)
-        latest = _front.messages_sent(time_s, self.rows, self.cols, self.classes, self.delays, self.rates,
-                                      self.aux_val, self.aux_done, self.h_tref, self.h_cell, self.h_aux, size,
-                                      cells, sent)  # fmt: skip
+        """(cells, messages sent by ``time_s``) of the burning cells once settled at ``time_s`` (a time
+        the simulation has reached), a message to outside the grid counting as sent, and the time
+        the last of these messages left (-inf if none)."""
+        self.settle(time_s)
+        burning = self.burning
+        cells, sent = np.empty(burning, dtype=np.int64), np.empty(burning, dtype=np.int64)
+        latest = _front.messages_sent(time_s, self.rows, self.cols, self.classes, self.tables, self.heap,
+                                      self.smoulder, self.counters, cells, sent)  # fmt: skip
         return cells, sent, float(latest)
 
     def end_time_s(self, time_s: float) -> float:
         """Time of the model's last transition when the simulation has reached ``time_s``: its last
-        event, or a later message the front skipped (one toward a burning neighbour)."""
-        return max(self.clock, self.messages_sent(time_s)[2])
+        event, or a later message the front did not run as an event (one toward a burning
+        neighbour, or a smouldering cell's last)."""
+        latest = self.messages_sent(time_s)[2]
+        return max(self.clock, latest, float(self.marks[0]))
 
     @property
     def largest_front(self) -> int:
-        """The largest number of burning cells the heap has held."""
+        """The most burning cells (heap and smouldering) the front has held at once."""
         return int(self.counters[_front.LARGEST])
 
     def model_nbytes(self) -> int:
-        """Bytes held by the state's own arrays (per-cell arrays, heap, tables of the weather in
-        force); the class index, the landscape's layer, is not counted."""
-        own = [getattr(self, name) for name in self.__slots__ if name not in ("classes", "landscape_rates")]
-        return sum(value.nbytes for value in own if isinstance(value, np.ndarray))
+        """Bytes held by the state's own arrays: per-cell arrival and phase, the front, the tables
+        of the weather in force; not the class index (the landscape's layer, as the model reads it)."""
+        arrays = [self.arrival, self.phase, *self.tables, *self.heap, *self.smoulder, self.counters, self.marks]
+        return sum(array.nbytes for array in arrays)
+
+
+def _entries(capacity: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Arrays of front entries: (key or last departure, t_ref, cell, row of kept distances or -1)."""
+    return (np.full(capacity, np.inf), np.zeros(capacity), np.zeros(capacity, np.int64),
+            np.zeros(capacity, np.int64))  # fmt: skip
+
+
+def _grown(entries: tuple[np.ndarray, ...]) -> tuple[np.ndarray, ...]:
+    """The same entries in arrays of twice the capacity, copied one array at a time."""
+    grown = []
+    for old in entries:
+        new = np.full(2 * old.shape[0], np.inf) if not grown else np.zeros(2 * old.shape[0], dtype=old.dtype)
+        new[: old.shape[0]] = old
+        grown.append(new)
+    return tuple(grown)  # type: ignore[return-value]
 
 
 class ForestCellSpaceAtomic(Atomic):

@@ -69,10 +69,10 @@ class _AtomicReader:
         """The map at ``time_s``, the time the simulation has reached: a burning cell's sub-phase
         counts the messages it has sent by then (the front skips those to burning neighbours)."""
         state = self.state
+        cells, sent, _ = state.messages_sent(time_s)  # first: it settles the cells that turned to Ash
         phases = np.zeros(state.phase.shape, dtype=np.uint8)
         phases[state.phase == _front.NONFLAMMABLE] = CellPhase.NONFLAMMABLE
         phases[state.phase == _front.ASH] = CellPhase.ASH
-        cells, sent, _ = state.messages_sent(time_s)
         phases[cells] = _BURNING_BY_SENT[sent]
         return phases
 
