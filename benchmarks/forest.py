@@ -98,7 +98,7 @@ def worker(kind: str, form_name: str, rows: int, precision_name: str) -> dict[st
             out.update(
                 state_array_bytes_per_cell=arrays / cells,
                 state_bytes_per_cell=state.model_nbytes() / cells,
-                queue_capacity=int(state.q_time.shape[1]),
+                largest_front=state.largest_front,
             )
         return out
     rss_before, max_rss_before = _rss_bytes(), _max_rss_bytes()

@@ -198,15 +198,24 @@ def run_events(t_limit, at_least_one, rows, cols, arrival, phase, classes, table
         row = cell // cols
         col = cell - row * cols
         k = classes[cell]
+        # One pass: send the messages due at t, and find the next useful one (as _next, strict).
+        # Igniting a neighbour changes no other direction's neighbour.
+        useful = np.inf
+        last = -np.inf
         for i in range(8):
             r = row + _D_ROW[i]
             c = col + _D_COL[i]
             if 0 <= r < rows and 0 <= c < cols:
+                dep = _departure(i, k, t_ref, aux, tables)
+                if dep > last:
+                    last = dep
                 neighbour = r * cols + c
-                if phase[neighbour] == UNBURNED and _departure(i, k, t_ref, aux, tables) == t:
-                    # New entries have keys >= t: the cell being run stays at the top.
-                    ignite(neighbour, t, rows, cols, arrival, phase, classes, tables, heap, smoulder, counters)
-        useful, last = _next(cell, t_ref, aux, t, True, rows, cols, phase, classes, tables)
+                if phase[neighbour] == UNBURNED:
+                    if dep == t:
+                        # New entries have keys >= t: the cell being run stays at the top.
+                        ignite(neighbour, t, rows, cols, arrival, phase, classes, tables, heap, smoulder, counters)
+                    elif t < dep < useful:
+                        useful = dep
         if useful < np.inf:
             h_key[0] = useful
             _sift_down(0, counters[SIZE], heap)

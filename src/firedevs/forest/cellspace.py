@@ -152,10 +152,11 @@ class CellSpaceState:
         return int(self.counters[_front.LARGEST])
 
     def model_nbytes(self) -> int:
-        """Bytes held by the state's own arrays: per-cell arrival and phase, the front, the tables
-        of the weather in force; not the class index (the landscape's layer, as the model reads it)."""
+        """Bytes of the arrays the state owns: per-cell arrival and phase, the front, the delays of
+        the weather in force. Not the class index (the landscape's layer as the model reads it) nor
+        the rates, a view of the landscape's table, which the Rothermel model holds."""
         arrays = [self.arrival, self.phase, *self.tables, *self.heap, *self.smoulder, self.counters, self.marks]
-        return sum(array.nbytes for array in arrays)
+        return sum(array.nbytes for array in arrays if array.base is None)
 
 
 def _entries(capacity: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:

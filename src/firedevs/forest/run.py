@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+import math
 import resource
 import time
 import tracemalloc
@@ -125,7 +127,9 @@ _warmed_up = False
 
 
 def warm_up() -> None:
-    """Compile the atomic form's inner loop once (numba caches it on disk), outside any measurement."""
+    """Compile the atomic form's inner loop once (numba caches it on disk), outside any measurement:
+    for both precisions, and for each kind of class index a landscape may give (one class as a
+    broadcast view; a uint16 or a uint32 index per cell)."""
     global _warmed_up
     if _warmed_up:
         return
@@ -139,8 +143,19 @@ def warm_up() -> None:
         ignitions=(Ignition(1, 1, 0.0),),
         report_times_s=(0.5,),
     )
-    _run(tiny, Form.ATOMIC, TimePrecision.FLOAT64)
-    _run(tiny, Form.ATOMIC, TimePrecision.FLOAT32)
+    patchy = dataclasses.replace(tiny, nonflammable=((0, 0),))  # a class index per cell
+    for precision in TimePrecision:
+        for scenario, index_dtype in ((tiny, None), (patchy, None), (patchy, np.uint32)):
+            top, reader = build_model(scenario, Form.ATOMIC, precision)
+            state = reader.state  # type: ignore[union-attr]
+            if index_dtype is not None:
+                # More than 65,535 classes give a uint32 index; the nonflammable cell is never read.
+                state.classes = state.classes.astype(index_dtype)
+            simulator = Simulator(top)
+            simulator.run(until=0.5)
+            reader.phases(0.5)
+            simulator.run()
+            reader.end_time(math.inf)
     _warmed_up = True
 
 
