@@ -17,8 +17,9 @@ compiled front from its disk cache, or compiling it) is timed apart (``compile_s
 landscape's synthesis (``landscape_s``) and the model's build (``build_s``: site classes, rates
 tables, per-cell arrays). Ignitions per second = cells ignited / ``simulate_s``.
 ``bytes_per_cell`` is the model's own state (``CellSpaceState.model_nbytes``: arrival times and
-phase, the front at its largest capacity, the rates tables of the weather in force) over the
-cells; the class index (the model's landscape layer) and the scenario's layers are reported apart.
+phase, the front at its largest capacity, the delays of the weather in force) over the cells;
+the class index (the model's landscape layer), the scenario's layers and the Rothermel model's
+rates table are reported apart.
 
 ``--baseline DIR``: a checkout of the code before per-cell rates (with its own ``.venv``) runs
 the uniform case too, through its own ``benchmarks.forest`` worker, in the same run.
@@ -132,7 +133,8 @@ def worker(case: str, side: int) -> dict[str, Any]:
         raise BenchmarkError(f"{case} {side}x{side}: {ignited} of {cells} cells ignited")
     rates = state.landscape_rates
     per_cell = state.arrival.nbytes + state.phase.nbytes
-    tables = sum(array.nbytes for array in state.tables)
+    delays, _, kept_distances, kept_done = state.tables
+    front = sum(array.nbytes for array in (*state.heap, *state.smoulder, kept_distances, kept_done))
     return {
         "case": case,
         "side": side,
@@ -145,8 +147,8 @@ def worker(case: str, side: int) -> dict[str, Any]:
         "ignitions_per_s": ignited / simulate_s,
         "bytes_per_cell": state.model_nbytes() / cells,
         "per_cell_state_bytes_per_cell": per_cell / cells,
-        "front_bytes": state.model_nbytes() - per_cell - tables,
-        "tables_in_force_bytes": tables,
+        "front_bytes": front,
+        "delays_in_force_bytes": delays.nbytes,
         "class_index_bytes_per_cell": _layer_bytes(state.classes) / cells,
         "landscape_layers_bytes_per_cell": sum(_layer_bytes(layer) for layer in
                                                (landscape.fuel, landscape.slope, landscape.aspect_deg)) / cells,

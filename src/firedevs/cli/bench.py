@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import argparse
 import json
+import subprocess
 import sys
+from pathlib import Path
 
 from firedevs.devs.devstone import DevstoneVariant, expected_counts, run_devstone
 
@@ -22,6 +24,36 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                           help="simulate the model's closure under coupling (one atomic model)")
     devstone.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     devstone.set_defaults(func=_devstone)
+    front = kinds.add_parser("front", help="the atomic form's front: uniform and 53-fuel patchwork landscapes "
+                             "(needs a source checkout: benchmarks/front.py)")  # fmt: skip
+    front.add_argument("--cells", type=int, action="append",
+                       help="cells of the square grid (repeatable; default 4,000,000 and 100,000,000)")
+    front.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+    front.add_argument("--baseline", type=Path, help="a checkout of older code (with its .venv) to run the "
+                       "uniform case with too")  # fmt: skip
+    front.set_defaults(func=_front)
+
+
+def _front(args: argparse.Namespace) -> int:
+    # The benchmark lives beside the package, in the checkout's benchmarks/, and runs each case in
+    # a fresh interpreter; a package installed without its checkout has no benchmark to run.
+    root = Path(__file__).resolve().parents[3]
+    if not (root / "benchmarks" / "front.py").is_file():
+        print(f"firedevs: error: bench front needs a source checkout; no benchmarks/front.py under {root}",
+              file=sys.stderr)  # fmt: skip
+        return 2
+    if args.cells and min(args.cells) < 9:
+        print(f"firedevs: error: --cells: each must be at least 9 (a 3 x 3 grid), got {min(args.cells)}",
+              file=sys.stderr)  # fmt: skip
+        return 2
+    command = [sys.executable, "-m", "benchmarks.front"]
+    for cells in args.cells or ():
+        command += ["--cells", str(cells)]
+    if args.json:
+        command.append("--json")
+    if args.baseline is not None:
+        command += ["--baseline", str(args.baseline.resolve())]
+    return subprocess.run(command, cwd=root, check=False).returncode
 
 
 def _devstone(args: argparse.Namespace) -> int:

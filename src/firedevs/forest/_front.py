@@ -62,6 +62,11 @@ COUNTERS = 4
 _D_ROW = np.array([-1, -1, 0, 1, 1, 1, 0, -1], dtype=np.int64)
 _D_COL = np.array([0, 1, 1, 1, 0, -1, -1, -1], dtype=np.int64)
 
+#: An entry's cell and class share one int64: cell | class << _CLASS_SHIFT (a grid has fewer than
+#: 2^31 cells, a landscape fewer than 2^32 classes), so that running an entry reads no class index.
+_CLASS_SHIFT = 31
+_CELL_MASK = (1 << _CLASS_SHIFT) - 1
+
 _JIT = {"cache": True, "_nrt": False}
 _INLINE = {"cache": True, "inline": "always", "_nrt": False}
 
@@ -79,12 +84,11 @@ def _departure(i, k, t_ref, aux, tables):
 
 
 @njit(**_INLINE)
-def _next(cell, t_ref, aux, t, strict, rows, cols, phase, classes, tables):
+def _next(cell, k, t_ref, aux, t, strict, rows, cols, phase, tables):
     """(earliest departure after ``t``, or at ``t`` unless ``strict``, toward an unburned neighbour
-    (inf if none), last departure of all (-inf if the cell has no neighbour))."""
+    (inf if none), last departure of all (-inf if the cell has no neighbour)) of ``cell``, of class ``k``."""
     row = cell // cols
     col = cell - row * cols
-    k = classes[cell]
     useful = np.inf
     last = -np.inf
     for i in range(8):
@@ -141,16 +145,17 @@ def _count_burning(counters):
 
 
 @njit(**_INLINE)
-def _place(cell, t_ref, aux, useful, last, t, phase, heap, smoulder, counters):
+def _place(cell, k, t_ref, aux, useful, last, t, phase, heap, smoulder, counters):
     """A cell not on the heap goes where its next event says: the heap, the smouldering list, or Ash."""
+    packed = cell | np.int64(k) << _CLASS_SHIFT
     if useful < np.inf:
         size = counters[SIZE]
-        heap[0][size], heap[1][size], heap[2][size], heap[3][size] = useful, t_ref, cell, aux
+        heap[0][size], heap[1][size], heap[2][size], heap[3][size] = useful, t_ref, packed, aux
         _sift_up(size, heap)
         counters[SIZE] = size + 1
     elif last > t:
         n = counters[SMOULDERING]
-        smoulder[0][n], smoulder[1][n], smoulder[2][n], smoulder[3][n] = last, t_ref, cell, aux
+        smoulder[0][n], smoulder[1][n], smoulder[2][n], smoulder[3][n] = last, t_ref, packed, aux
         counters[SMOULDERING] = n + 1
     else:
         phase[cell] = ASH  # every message gone (or a cell with no neighbour): nothing left to send
@@ -165,8 +170,9 @@ def ignite(cell, t, rows, cols, arrival, phase, classes, tables, heap, smoulder,
     arrival[cell] = t
     counters[IGNITED] += 1
     phase[cell] = BURNING
-    useful, last = _next(cell, t, -1, t, False, rows, cols, phase, classes, tables)
-    _place(cell, t, -1, useful, last, t, phase, heap, smoulder, counters)
+    k = classes[cell]
+    useful, last = _next(cell, k, t, -1, t, False, rows, cols, phase, tables)
+    _place(cell, k, t, -1, useful, last, t, phase, heap, smoulder, counters)
 
 
 @njit(**_JIT)
@@ -194,10 +200,11 @@ def run_events(t_limit, at_least_one, rows, cols, arrival, phase, classes, table
             result[0] = sent
             result[1] = last_event
             return NEED_ROOM
-        cell, t_ref, aux = h_cell[0], h_tref[0], h_aux[0]
+        packed, t_ref, aux = h_cell[0], h_tref[0], h_aux[0]
+        cell = packed & _CELL_MASK
+        k = packed >> _CLASS_SHIFT
         row = cell // cols
         col = cell - row * cols
-        k = classes[cell]
         # One pass: send the messages due at t, and find the next useful one (as _next, strict).
         # Igniting a neighbour changes no other direction's neighbour.
         useful = np.inf
@@ -224,7 +231,7 @@ def run_events(t_limit, at_least_one, rows, cols, arrival, phase, classes, table
             h_key[0], h_tref[0], h_cell[0], h_aux[0] = h_key[size], h_tref[size], h_cell[size], h_aux[size]
             counters[SIZE] = size
             _sift_down(0, size, heap)
-            _place(cell, t_ref, aux, useful, last, t, phase, heap, smoulder, counters)
+            _place(cell, k, t_ref, aux, useful, last, t, phase, heap, smoulder, counters)
         sent += 1
         last_event = t
     result[0] = sent
@@ -241,7 +248,7 @@ def settle(t, phase, smoulder, counters, marks):
     j = 0
     while j < n:
         if s_last[j] <= t and s_last[j] < np.inf:  # a message that never leaves keeps its cell burning
-            phase[s_cell[j]] = ASH
+            phase[s_cell[j] & _CELL_MASK] = ASH
             if s_last[j] > marks[0]:
                 marks[0] = s_last[j]
             n -= 1
@@ -252,12 +259,13 @@ def settle(t, phase, smoulder, counters, marks):
 
 
 @njit(**_INLINE)
-def _keep_distances(e, t_change, cell, t_ref, aux, distances, rows, cols, classes, old_tables, new_val, new_done):
+def _keep_distances(e, t_change, packed, t_ref, aux, distances, rows, cols, old_tables, new_val, new_done):
     """Row ``e`` of the new distances of an entry at a weather change (spec eq. 5)."""
     old_rates, old_val = old_tables[1], old_tables[2]
+    cell = packed & _CELL_MASK
+    k = packed >> _CLASS_SHIFT
     row = cell // cols
     col = cell - row * cols
-    k = classes[cell]
     done = 0
     for i in range(8):
         r = row + _D_ROW[i]
@@ -275,7 +283,7 @@ def _keep_distances(e, t_change, cell, t_ref, aux, distances, rows, cols, classe
 
 
 @njit(**_JIT)
-def change_rates(t_change, distances, old_tables, new_tables, rows, cols, phase, classes, heap, smoulder,
+def change_rates(t_change, distances, old_tables, new_tables, rows, cols, phase, heap, smoulder,
                  new_heap, new_smoulder, cells, counters, marks):  # fmt: skip
     """A weather change at ``t_change``: each message not yet gone keeps the distance still to go
     (spec eq. 5) and goes on at the new rate. Every burning cell (heap and smouldering list, whose
@@ -284,31 +292,34 @@ def change_rates(t_change, distances, old_tables, new_tables, rows, cols, phase,
     new_val, new_done = new_tables[2], new_tables[3]
     e = 0
     for j in range(counters[SIZE]):
-        _keep_distances(e, t_change, heap[2][j], heap[1][j], heap[3][j], distances, rows, cols, classes, old_tables,
-                        new_val, new_done)  # fmt: skip
+        _keep_distances(e, t_change, heap[2][j], heap[1][j], heap[3][j], distances, rows, cols, old_tables, new_val,
+                        new_done)  # fmt: skip
         cells[e] = heap[2][j]
         e += 1
     for j in range(counters[SMOULDERING]):
-        _keep_distances(e, t_change, smoulder[2][j], smoulder[1][j], smoulder[3][j], distances, rows, cols, classes,
+        _keep_distances(e, t_change, smoulder[2][j], smoulder[1][j], smoulder[3][j], distances, rows, cols,
                         old_tables, new_val, new_done)  # fmt: skip
         cells[e] = smoulder[2][j]
         e += 1
     counters[SIZE] = 0
     counters[SMOULDERING] = 0
     for j in range(e):
-        useful, last = _next(cells[j], t_change, j, t_change, False, rows, cols, phase, classes, new_tables)
+        cell = cells[j] & _CELL_MASK
+        k = cells[j] >> _CLASS_SHIFT
+        useful, last = _next(cell, k, t_change, j, t_change, False, rows, cols, phase, new_tables)
         if useful == np.inf and last <= t_change and last > marks[0]:
             marks[0] = last  # its last message left at the change: Ash then
-        _place(cells[j], t_change, j, useful, last, t_change, phase, new_heap, new_smoulder, counters)
+        _place(cell, k, t_change, j, useful, last, t_change, phase, new_heap, new_smoulder, counters)
 
 
 @njit(**_INLINE)
-def _sent_by(t, rows, cols, classes, tables, s_tref, s_cell, s_aux, count, out_cells, out_sent, e, latest):
+def _sent_by(t, rows, cols, tables, s_tref, s_cell, s_aux, count, out_cells, out_sent, e, latest):
     for j in range(count):
-        t_ref, cell, aux = s_tref[j], s_cell[j], s_aux[j]
+        t_ref, packed, aux = s_tref[j], s_cell[j], s_aux[j]
+        cell = packed & _CELL_MASK
+        k = packed >> _CLASS_SHIFT
         row = cell // cols
         col = cell - row * cols
-        k = classes[cell]
         sent = 0
         for i in range(8):
             r = row + _D_ROW[i]
@@ -328,13 +339,13 @@ def _sent_by(t, rows, cols, classes, tables, s_tref, s_cell, s_aux, count, out_c
 
 
 @njit(**_JIT)
-def messages_sent(t, rows, cols, classes, tables, heap, smoulder, counters, out_cells, out_sent):
+def messages_sent(t, rows, cols, tables, heap, smoulder, counters, out_cells, out_sent):
     """For each burning cell (heap, then smouldering list), how many of its 8 messages have left by
     ``t``, a message to outside the grid counting as sent (as in the modular form). Returns the
     time the last of them left (-inf if none): the skipped messages are transitions of the
     modular form too."""
-    e, latest = _sent_by(t, rows, cols, classes, tables, heap[1], heap[2], heap[3], counters[SIZE], out_cells,
+    e, latest = _sent_by(t, rows, cols, tables, heap[1], heap[2], heap[3], counters[SIZE], out_cells,
                          out_sent, 0, -np.inf)  # fmt: skip
-    e, latest = _sent_by(t, rows, cols, classes, tables, smoulder[1], smoulder[2], smoulder[3],
+    e, latest = _sent_by(t, rows, cols, tables, smoulder[1], smoulder[2], smoulder[3],
                          counters[SMOULDERING], out_cells, out_sent, e, latest)  # fmt: skip
     return latest

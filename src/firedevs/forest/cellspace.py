@@ -123,8 +123,8 @@ class CellSpaceState:
         capacity = max(self.heap[0].shape[0], self.smoulder[0].shape[0], burning + 16)
         heap, smoulder = _entries(capacity), _entries(capacity)
         _front.change_rates(time_s, table.distances_m, self.tables, new_tables, self.rows, self.cols, self.phase,
-                            self.classes, self.heap, self.smoulder, heap, smoulder, np.empty(burning, np.int64),
-                            self.counters, self.marks)  # fmt: skip
+                            self.heap, self.smoulder, heap, smoulder, np.empty(burning, np.int64), self.counters,
+                            self.marks)  # fmt: skip
         self.tables, self.heap, self.smoulder = new_tables, heap, smoulder
         self.weather_index = weather_index
 
@@ -135,8 +135,8 @@ class CellSpaceState:
         self.settle(time_s)
         burning = self.burning
         cells, sent = np.empty(burning, dtype=np.int64), np.empty(burning, dtype=np.int64)
-        latest = _front.messages_sent(time_s, self.rows, self.cols, self.classes, self.tables, self.heap,
-                                      self.smoulder, self.counters, cells, sent)  # fmt: skip
+        latest = _front.messages_sent(time_s, self.rows, self.cols, self.tables, self.heap, self.smoulder,
+                                      self.counters, cells, sent)  # fmt: skip
         return cells, sent, float(latest)
 
     def end_time_s(self, time_s: float) -> float:
