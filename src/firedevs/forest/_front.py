@@ -66,6 +66,9 @@ _D_COL = np.array([0, 1, 1, 1, 0, -1, -1, -1], dtype=np.int64)
 #: 2^31 cells, a landscape fewer than 2^32 classes), so that running an entry reads no class index.
 _CLASS_SHIFT = 31
 _CELL_MASK = (1 << _CLASS_SHIFT) - 1
+#: The most cells and site classes the packing allows (checked by ``cellspace.CellSpaceState``).
+MAX_CELLS = 1 << _CLASS_SHIFT
+MAX_CLASSES = 1 << 32
 
 _JIT = {"cache": True, "_nrt": False}
 _INLINE = {"cache": True, "inline": "always", "_nrt": False}

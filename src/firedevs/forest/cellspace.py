@@ -19,6 +19,7 @@ import math
 import numpy as np
 
 from firedevs.devs import Atomic, Coupled, InPort, Inputs, time_until
+from firedevs.errors import InvalidInputError
 from firedevs.forest import _front, rates
 from firedevs.forest.components import GISInterface, Igniter, IgnitionOrder, RatesTable, RothermelModel
 from firedevs.forest.rates import LandscapeRates
@@ -43,6 +44,10 @@ class CellSpaceState:
 
     def __init__(self, scenario: Scenario, landscape_rates: LandscapeRates, precision: TimePrecision) -> None:
         rows, cols = scenario.grid.rows, scenario.grid.cols
+        if rows * cols > _front.MAX_CELLS or landscape_rates.class_count > _front.MAX_CLASSES:
+            raise InvalidInputError(f"the atomic form holds at most {_front.MAX_CELLS:,} cells and "
+                                    f"{_front.MAX_CLASSES:,} site classes, got {rows * cols:,} and "
+                                    f"{landscape_rates.class_count:,}")  # fmt: skip
         self.rows, self.cols = rows, cols
         self.landscape_rates = landscape_rates
         self.classes = landscape_rates.classes
