@@ -106,7 +106,7 @@ def _is_constant(layer: np.ndarray) -> bool:
 def _distinct(layer: np.ndarray, chunks: list[slice], flammable: list[np.ndarray]) -> np.ndarray:
     """Sorted distinct values of ``layer`` over the flammable cells."""
     if _is_constant(layer):
-        return np.asarray(layer).reshape(-1)[:1].copy() if any(mask.any() for mask in flammable) else layer[:0, 0]
+        return layer[:1, 0].copy() if any(mask.any() for mask in flammable) else layer[:0, 0].copy()
     found = np.empty(0, dtype=layer.dtype)
     for rows, mask in zip(chunks, flammable, strict=True):
         found = np.union1d(found, np.unique(layer[rows][mask]))
