@@ -1,18 +1,40 @@
 """The compiled inner loop of the ForestCellSpace atomic model: the burning front and its events.
 
-Per cell only two arrays are kept: the arrival time (float64, or float32) and one byte of phase
-(``UNBURNED``, ``NONFLAMMABLE``, ``BURNING + messages sent`` or ``ASH``).
+Per cell the model keeps its arrival time (float64, or float32) and one byte of phase
+(``UNBURNED``, ``NONFLAMMABLE``, ``BURNING``, ``ASH``), beside the landscape's class index
+(``rates.py``), which gives the row of the cell's rates and delays in the tables of the weather in
+force.
 
-The messages still to be sent form the front. On a landscape whose rates are the same in every
-cell, the messages toward one direction leave in the order their cells were ignited, and a
-weather change keeps that order (the distance left, d_i - R_old (t_w - t_ref), decreases with the
-ignition time, and later ignitions have the whole distance to go). So the front is eight FIFO
-queues, one per direction, each already sorted by time, and the next event is the least of their
-eight heads: a k-way merge, with no heap and no scan of the cells. A queue entry keeps its cell
-and its departure time ``t_ref + distance / rate`` (t_ref the ignition or the last weather change):
-the arithmetic of ``spread.py``, operation for operation, so that both forms of the model give the
-same times. This order argument needs rates that are the same in every cell: a landscape of
-varying rates would need a heap instead of the queues.
+The front is a 4-ary min-heap over burning cells, one entry per cell, keyed by the time of the
+cell's next *useful* message: its earliest departure, after the current time, toward a neighbour
+still unburned. Popping it ignites the unburned neighbours due then and re-keys the cell. Why a
+heap over cells: with per-cell rates the messages toward one direction no longer leave in the
+order their cells were ignited, so no fixed set of FIFO queues can be sorted (the eight queues of
+the uniform model gave 6,234 wrong cells of 6,400 on an 80 x 80 patchwork); a heap is exact
+whatever the rates, and one entry per cell (not per message) keeps it small and lets a cell's
+eight departures be recomputed from its class instead of stored. A calendar or radix queue pays
+only with a known spread of delays, which a patchwork of fuels from grass to timber litter does
+not have. Four children per node halve the depth of a binary heap; the four keys share a cache line.
+
+Messages toward neighbours already burning, burnt or nonflammable are never events: such a
+message changes nothing but the count of messages sent, which the maps show, and that count is
+exact without the events: a burning cell has sent, at time t, the messages whose departure is at
+or before t (``messages_sent``). A neighbour once ignited is never unburned again, so a skip
+decided now stays right. A cell with no useful message left *smoulders*: it leaves the heap for an
+unordered list, still burning, and turns to Ash at its last departure, which ``settle`` applies
+when the time is known to have passed it (a map, the end, or a full list); the model's end time
+counts these transitions too (``end_time_s`` in ``cellspace.py``). So a cell costs about two heap
+events, not eight.
+
+A departure is ``t_ref + distance / rate`` as in ``spread.py``, operation for operation: for a cell
+ignited under the weather in force, ``t_ref`` is its ignition and ``distance / rate`` the class's
+delay (the same float64 division); after a weather change (``change_rates``, spec eq. 5) each
+entry keeps, per direction, the distance still to go at the change (``aux_val``), or, for a
+message already gone, its departure (bit set in ``aux_done``). Entries carry their own float64
+``t_ref``, so that storing arrival times in float32 rounds the output and never the fire.
+
+Compiled without numba's runtime (``_nrt=False``): the front allocates nothing, and the runtime's
+atomic reference counts on the arrays handed between the inlined helpers took half the time.
 """
 
 from __future__ import annotations
@@ -22,125 +44,311 @@ from numba import njit
 
 UNBURNED = 0
 NONFLAMMABLE = 1
-BURNING = 2  # BURNING + k: burning, k of its 8 messages sent or not needed (k = 0..7)
-ASH = 11
+BURNING = 2
+ASH = 3
 
-#: Status of a run: it stopped at the time limit, or its queues must grow before it can go on.
+#: Status of a run: it stopped at the time limit, or the heap or the smouldering list must grow.
 DONE = 0
 NEED_ROOM = 1
+
+#: counters[SIZE]: heap entries; [IGNITED]: cells ignited; [LARGEST]: most burning cells at once
+#: (heap and smouldering); [SMOULDERING]: entries of the smouldering list.
+SIZE = 0
+IGNITED = 1
+LARGEST = 2
+SMOULDERING = 3
+COUNTERS = 4
 
 _D_ROW = np.array([-1, -1, 0, 1, 1, 1, 0, -1], dtype=np.int64)
 _D_COL = np.array([0, 1, 1, 1, 0, -1, -1, -1], dtype=np.int64)
 
+#: An entry's cell and class share one int64: cell | class << _CLASS_SHIFT (a grid has fewer than
+#: 2^31 cells, a landscape fewer than 2^32 classes), so that running an entry reads no class index.
+_CLASS_SHIFT = 31
+_CELL_MASK = (1 << _CLASS_SHIFT) - 1
+#: The most cells and site classes the packing allows (checked by ``cellspace.CellSpaceState``).
+MAX_CELLS = 1 << _CLASS_SHIFT
+MAX_CLASSES = 1 << 32
 
-@njit(cache=True, inline="always")
-def _has_room(tail, capacity):
-    for i in range(8):
-        if tail[i] >= capacity:
-            return False
-    return True
+_JIT = {"cache": True, "_nrt": False}
+_INLINE = {"cache": True, "inline": "always", "_nrt": False}
 
 
-@njit(cache=True, inline="always")
-def ignite(cell, t, rows, cols, distances, rates, arrival, phase, q_cell, q_time, head, tail, counters):
-    """Ignite ``cell`` at ``t`` if it is unburned: one message per neighbour inside the grid."""
-    if phase[cell] != UNBURNED:
-        return
-    arrival[cell] = t
-    counters[0] += 1
+@njit(**_INLINE)
+def _departure(i, k, t_ref, aux, tables):
+    """When the message of a cell of class ``k`` toward direction ``i`` leaves (spec eqs. 4 and 5)."""
+    delays, rates, aux_val, aux_done = tables
+    if aux < 0:
+        return t_ref + delays[k, i]
+    if aux_done[aux] >> i & 1:
+        return aux_val[aux, i]
+    rate = rates[k, i]
+    return t_ref + aux_val[aux, i] / rate if rate > 0.0 else np.inf
+
+
+@njit(**_INLINE)
+def _next(cell, k, t_ref, aux, t, strict, rows, cols, phase, tables):
+    """(earliest departure after ``t``, or at ``t`` unless ``strict``, toward an unburned neighbour
+    (inf if none), last departure of all (-inf if the cell has no neighbour)) of ``cell``, of class ``k``."""
     row = cell // cols
     col = cell - row * cols
-    absent = 0
+    useful = np.inf
+    last = -np.inf
     for i in range(8):
         r = row + _D_ROW[i]
         c = col + _D_COL[i]
-        if not (0 <= r < rows and 0 <= c < cols):
-            absent += 1  # a message to outside the grid counts as sent already
-        else:
-            k = tail[i]
-            q_cell[i, k] = cell
-            q_time[i, k] = t + distances[i] / rates[i] if rates[i] > 0.0 else np.inf
-            tail[i] = k + 1
-    phase[cell] = ASH if absent == 8 else BURNING + absent  # a cell with no neighbour has nothing to send
+        if 0 <= r < rows and 0 <= c < cols:
+            dep = _departure(i, k, t_ref, aux, tables)
+            if dep > last:
+                last = dep
+            if dep < useful and (dep > t or (not strict and dep == t)) and phase[r * cols + c] == UNBURNED:
+                useful = dep
+    return useful, last
 
 
-@njit(cache=True)
-def next_time(q_time, head, tail):
-    """Departure time of the next message (inf if none can leave)."""
-    best = np.inf
-    for i in range(8):
-        if head[i] < tail[i] and q_time[i, head[i]] < best:
-            best = q_time[i, head[i]]
-    return best
-
-
-@njit(cache=True)
-def run_events(t_limit, at_least_one, rows, cols, distances, rates, arrival, phase, q_cell, q_time,
-               head, tail, counters, result):
-    """Send every message leaving before ``t_limit`` (and, with ``at_least_one``, the next one
-    whatever its time), igniting the unburned neighbours it reaches. ``result`` gets
-    [messages sent, time of the last]. Returns DONE, or NEED_ROOM when a queue is full."""
-    capacity = q_time.shape[1]
-    offsets = _D_ROW * cols + _D_COL  # neighbour = cell + offset: no division per message
-    # The time at the head of each queue, kept apart so that the merge reads 8 adjacent numbers.
-    heads = np.empty(8)
-    for i in range(8):
-        heads[i] = q_time[i, head[i]] if head[i] < tail[i] else np.inf
-    sent = 0
-    last = -np.inf
-    while True:
-        best = heads[0]
-        direction = 0
-        for i in range(1, 8):
-            if heads[i] < best:
-                best = heads[i]
-                direction = i
-        if best == np.inf or (best >= t_limit and not (at_least_one and sent == 0)):
+@njit(**_INLINE)
+def _sift_up(pos, heap):
+    h_key, h_tref, h_cell, h_aux = heap
+    key, tref, cell, aux = h_key[pos], h_tref[pos], h_cell[pos], h_aux[pos]
+    while pos > 0:
+        parent = (pos - 1) >> 2
+        if h_key[parent] <= key:
             break
-        k = head[direction]
-        cell = q_cell[direction, k]
-        neighbour = cell + offsets[direction]
-        if phase[neighbour] == UNBURNED:
-            if not _has_room(tail, capacity):
-                result[0] = sent
-                result[1] = last
-                return NEED_ROOM
-            ignite(neighbour, best, rows, cols, distances, rates, arrival, phase, q_cell, q_time, head, tail,
-                   counters)
-            for i in range(8):  # an empty queue may have got its first message
-                if heads[i] == np.inf and head[i] < tail[i]:
-                    heads[i] = q_time[i, head[i]]
-        head[direction] = k + 1
-        heads[direction] = q_time[direction, k + 1] if k + 1 < tail[direction] else np.inf
-        phase[cell] += 1
-        if phase[cell] == BURNING + 8:
-            phase[cell] = ASH
+        h_key[pos], h_tref[pos], h_cell[pos], h_aux[pos] = h_key[parent], h_tref[parent], h_cell[parent], h_aux[parent]
+        pos = parent
+    h_key[pos], h_tref[pos], h_cell[pos], h_aux[pos] = key, tref, cell, aux
+
+
+@njit(**_INLINE)
+def _sift_down(pos, size, heap):
+    h_key, h_tref, h_cell, h_aux = heap
+    key, tref, cell, aux = h_key[pos], h_tref[pos], h_cell[pos], h_aux[pos]
+    while True:
+        first = 4 * pos + 1
+        if first >= size:
+            break
+        child = first
+        best = h_key[first]
+        for other in range(first + 1, min(first + 4, size)):
+            if h_key[other] < best:
+                best = h_key[other]
+                child = other
+        if best >= key:
+            break
+        h_key[pos], h_tref[pos], h_cell[pos], h_aux[pos] = best, h_tref[child], h_cell[child], h_aux[child]
+        pos = child
+    h_key[pos], h_tref[pos], h_cell[pos], h_aux[pos] = key, tref, cell, aux
+
+
+@njit(**_INLINE)
+def _count_burning(counters):
+    burning = counters[SIZE] + counters[SMOULDERING]
+    if burning > counters[LARGEST]:
+        counters[LARGEST] = burning
+
+
+@njit(**_INLINE)
+def _place(cell, k, t_ref, aux, useful, last, t, phase, heap, smoulder, counters):
+    """A cell not on the heap goes where its next event says: the heap, the smouldering list, or Ash."""
+    packed = cell | np.int64(k) << _CLASS_SHIFT
+    if useful < np.inf:
+        size = counters[SIZE]
+        heap[0][size], heap[1][size], heap[2][size], heap[3][size] = useful, t_ref, packed, aux
+        _sift_up(size, heap)
+        counters[SIZE] = size + 1
+    elif last > t:
+        n = counters[SMOULDERING]
+        smoulder[0][n], smoulder[1][n], smoulder[2][n], smoulder[3][n] = last, t_ref, packed, aux
+        counters[SMOULDERING] = n + 1
+    else:
+        phase[cell] = ASH  # every message gone (or a cell with no neighbour): nothing left to send
+    _count_burning(counters)
+
+
+@njit(**_INLINE)
+def ignite(cell, t, rows, cols, arrival, phase, classes, tables, heap, smoulder, counters):
+    """Ignite ``cell`` at ``t`` if it is unburned (the heap and the list must have room for one entry)."""
+    if phase[cell] != UNBURNED:
+        return
+    arrival[cell] = t
+    counters[IGNITED] += 1
+    phase[cell] = BURNING
+    k = classes[cell]
+    useful, last = _next(cell, k, t, -1, t, False, rows, cols, phase, tables)
+    _place(cell, k, t, -1, useful, last, t, phase, heap, smoulder, counters)
+
+
+@njit(**_JIT)
+def ignite_cell(cell, t, rows, cols, arrival, phase, classes, tables, heap, smoulder, counters):
+    """``ignite`` for the igniter's orders (called from Python)."""
+    ignite(cell, t, rows, cols, arrival, phase, classes, tables, heap, smoulder, counters)
+
+
+@njit(**_JIT)
+def run_events(t_limit, at_least_one, rows, cols, arrival, phase, classes, tables, heap, smoulder, counters,
+               result):  # fmt: skip
+    """Run every event before ``t_limit`` (and, with ``at_least_one``, the next one whatever its
+    time). ``result`` gets [events run, time of the last]. Returns DONE, or NEED_ROOM when the heap
+    or the smouldering list might overflow."""
+    h_key, h_tref, h_cell, h_aux = heap
+    heap_capacity = h_key.shape[0]
+    smoulder_capacity = smoulder[0].shape[0]
+    sent = 0
+    last_event = -np.inf
+    while counters[SIZE] > 0:
+        t = h_key[0]
+        if t >= t_limit and not (at_least_one and sent == 0):
+            break
+        if counters[SIZE] + 8 > heap_capacity or counters[SMOULDERING] + 9 > smoulder_capacity:
+            result[0] = sent
+            result[1] = last_event
+            return NEED_ROOM
+        packed, t_ref, aux = h_cell[0], h_tref[0], h_aux[0]
+        cell = packed & _CELL_MASK
+        k = packed >> _CLASS_SHIFT
+        row = cell // cols
+        col = cell - row * cols
+        # One pass: send the messages due at t, and find the next useful one (as _next, strict).
+        # Igniting a neighbour changes no other direction's neighbour.
+        useful = np.inf
+        last = -np.inf
+        for i in range(8):
+            r = row + _D_ROW[i]
+            c = col + _D_COL[i]
+            if 0 <= r < rows and 0 <= c < cols:
+                dep = _departure(i, k, t_ref, aux, tables)
+                if dep > last:
+                    last = dep
+                neighbour = r * cols + c
+                if phase[neighbour] == UNBURNED:
+                    if dep == t:
+                        # New entries have keys >= t: the cell being run stays at the top.
+                        ignite(neighbour, t, rows, cols, arrival, phase, classes, tables, heap, smoulder, counters)
+                    elif t < dep < useful:
+                        useful = dep
+        if useful < np.inf:
+            h_key[0] = useful
+            _sift_down(0, counters[SIZE], heap)
+        else:
+            size = counters[SIZE] - 1
+            h_key[0], h_tref[0], h_cell[0], h_aux[0] = h_key[size], h_tref[size], h_cell[size], h_aux[size]
+            counters[SIZE] = size
+            _sift_down(0, size, heap)
+            _place(cell, k, t_ref, aux, useful, last, t, phase, heap, smoulder, counters)
         sent += 1
-        last = best
+        last_event = t
     result[0] = sent
-    result[1] = last
+    result[1] = last_event
     return DONE
 
 
-@njit(cache=True)
-def change_rates(t_change, t_previous, old_rates, new_rates, distances, arrival, q_cell, q_dist, q_time, head, tail,
-                 changed):
-    """A weather change at ``t_change``: each message not yet sent keeps the distance still to go
-    (spec eq. 5) and goes on at the new rate.
+@njit(**_JIT)
+def settle(t, phase, smoulder, counters, marks):
+    """Smouldering cells whose last message has left by ``t`` turn to Ash; ``marks[0]`` keeps the
+    latest such time (a transition of the model)."""
+    s_last, s_tref, s_cell, s_aux = smoulder
+    n = counters[SMOULDERING]
+    j = 0
+    while j < n:
+        if s_last[j] <= t and s_last[j] < np.inf:  # a message that never leaves keeps its cell burning
+            phase[s_cell[j] & _CELL_MASK] = ASH
+            if s_last[j] > marks[0]:
+                marks[0] = s_last[j]
+            n -= 1
+            s_last[j], s_tref[j], s_cell[j], s_aux[j] = s_last[n], s_tref[n], s_cell[n], s_aux[n]
+        else:
+            j += 1
+    counters[SMOULDERING] = n
 
-    A message queued before the previous change (index < ``changed[i]``) had ``q_dist`` to go at
-    ``t_previous``; one queued since had the whole distance to go at its cell's ignition. Only a
-    change writes ``q_dist``, so that igniting a cell costs two stores per message.
-    """
+
+@njit(**_INLINE)
+def _keep_distances(e, t_change, packed, t_ref, aux, distances, rows, cols, old_tables, new_val, new_done):
+    """Row ``e`` of the new distances of an entry at a weather change (spec eq. 5)."""
+    old_rates, old_val = old_tables[1], old_tables[2]
+    cell = packed & _CELL_MASK
+    k = packed >> _CLASS_SHIFT
+    row = cell // cols
+    col = cell - row * cols
+    done = 0
     for i in range(8):
-        for k in range(head[i], tail[i]):
-            if k < changed[i]:
-                t_ref = t_previous
-                dist = q_dist[i, k]
+        r = row + _D_ROW[i]
+        c = col + _D_COL[i]
+        if 0 <= r < rows and 0 <= c < cols:
+            dep = _departure(i, k, t_ref, aux, old_tables)
+            if dep <= t_change:  # gone at or before the change (the modular cell sends it first)
+                done |= 1 << i
+                new_val[e, i] = dep
             else:
-                t_ref = arrival[q_cell[i, k]]
-                dist = distances[i]
-            left = dist - old_rates[i] * (t_change - t_ref)
-            q_dist[i, k] = left if left > 0.0 else 0.0
-            q_time[i, k] = t_change + q_dist[i, k] / new_rates[i] if new_rates[i] > 0.0 else np.inf
-        changed[i] = tail[i]
+                dist = distances[i] if aux < 0 else old_val[aux, i]
+                left = dist - old_rates[k, i] * (t_change - t_ref)
+                new_val[e, i] = left if left > 0.0 else 0.0
+    new_done[e] = done
+
+
+@njit(**_JIT)
+def change_rates(t_change, distances, old_tables, new_tables, rows, cols, phase, heap, smoulder,
+                 new_heap, new_smoulder, cells, counters, marks):  # fmt: skip
+    """A weather change at ``t_change``: each message not yet gone keeps the distance still to go
+    (spec eq. 5) and goes on at the new rate. Every burning cell (heap and smouldering list, whose
+    cells ``cells`` has room for) gets row e of the new tables' distances and is placed anew in
+    ``new_heap`` and ``new_smoulder``; the counters then describe those."""
+    new_val, new_done = new_tables[2], new_tables[3]
+    e = 0
+    for j in range(counters[SIZE]):
+        _keep_distances(e, t_change, heap[2][j], heap[1][j], heap[3][j], distances, rows, cols, old_tables, new_val,
+                        new_done)  # fmt: skip
+        cells[e] = heap[2][j]
+        e += 1
+    for j in range(counters[SMOULDERING]):
+        _keep_distances(e, t_change, smoulder[2][j], smoulder[1][j], smoulder[3][j], distances, rows, cols,
+                        old_tables, new_val, new_done)  # fmt: skip
+        cells[e] = smoulder[2][j]
+        e += 1
+    counters[SIZE] = 0
+    counters[SMOULDERING] = 0
+    for j in range(e):
+        cell = cells[j] & _CELL_MASK
+        k = cells[j] >> _CLASS_SHIFT
+        useful, last = _next(cell, k, t_change, j, t_change, False, rows, cols, phase, new_tables)
+        if useful == np.inf and last <= t_change and last > marks[0]:
+            marks[0] = last  # its last message left at the change: Ash then
+        _place(cell, k, t_change, j, useful, last, t_change, phase, new_heap, new_smoulder, counters)
+
+
+@njit(**_INLINE)
+def _sent_by(t, rows, cols, tables, s_tref, s_cell, s_aux, count, out_cells, out_sent, e, latest):
+    for j in range(count):
+        t_ref, packed, aux = s_tref[j], s_cell[j], s_aux[j]
+        cell = packed & _CELL_MASK
+        k = packed >> _CLASS_SHIFT
+        row = cell // cols
+        col = cell - row * cols
+        sent = 0
+        for i in range(8):
+            r = row + _D_ROW[i]
+            c = col + _D_COL[i]
+            if not (0 <= r < rows and 0 <= c < cols):
+                sent += 1
+            else:
+                dep = _departure(i, k, t_ref, aux, tables)
+                if dep <= t and dep < np.inf:  # a message that never leaves is not sent, even at t = inf
+                    sent += 1
+                    if dep > latest:
+                        latest = dep
+        out_cells[e] = cell
+        out_sent[e] = sent
+        e += 1
+    return e, latest
+
+
+@njit(**_JIT)
+def messages_sent(t, rows, cols, tables, heap, smoulder, counters, out_cells, out_sent):
+    """For each burning cell (heap, then smouldering list), how many of its 8 messages have left by
+    ``t``, a message to outside the grid counting as sent (as in the modular form). Returns the
+    time the last of them left (-inf if none): the skipped messages are transitions of the
+    modular form too."""
+    e, latest = _sent_by(t, rows, cols, tables, heap[1], heap[2], heap[3], counters[SIZE], out_cells,
+                         out_sent, 0, -np.inf)  # fmt: skip
+    e, latest = _sent_by(t, rows, cols, tables, smoulder[1], smoulder[2], smoulder[3],
+                         counters[SMOULDERING], out_cells, out_sent, e, latest)  # fmt: skip
+    return latest

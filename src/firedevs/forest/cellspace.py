@@ -5,9 +5,10 @@ Cells are state variables in compact arrays and ignitions pass directly from cel
 as messages. Its inputs are ignition orders and rates tables (X = {ignite, inParam}); it has no
 output (Y is empty), so its internal events are invisible outside it and it implements the
 kernel's ``internal_run``: given the time of the next event elsewhere, it runs every one of its
-own events before it in one compiled call (``_front.run_events``). The next event is found by
-merging eight time-sorted queues of the burning front's messages, not by scanning every cell as
-the spec's delta_int does.
+own events before it in one compiled call (``_front.run_events``). The next event is the top of a
+heap over the burning cells (``_front``), not found by scanning every cell as the spec's delta_int
+does. Each cell spreads at the rates of its own site class (``rates.py``) under the weather in
+force; a weather change (inParam) recomputes every burning cell's departures from its own class.
 """
 
 from __future__ import annotations
@@ -18,10 +19,11 @@ import math
 import numpy as np
 
 from firedevs.devs import Atomic, Coupled, InPort, Inputs, time_until
-from firedevs.forest import _front
+from firedevs.errors import InvalidInputError
+from firedevs.forest import _front, rates
 from firedevs.forest.components import GISInterface, Igniter, IgnitionOrder, RatesTable, RothermelModel
+from firedevs.forest.rates import LandscapeRates
 from firedevs.forest.scenario import Scenario
-from firedevs.forest.spread import distances_m
 
 
 class TimePrecision(enum.Enum):
@@ -32,93 +34,150 @@ class TimePrecision(enum.Enum):
 
 
 class CellSpaceState:
-    """The state of the ForestCellSpace atomic: per-cell arrays and the queues of the front."""
+    """The state of the ForestCellSpace atomic: per-cell arrays, the rates tables of the weather in
+    force and the front (a heap and a list of smouldering cells, see ``_front``)."""
 
     __slots__ = (
-        "rows", "cols", "distances", "rates", "arrival", "phase",
-        "q_cell", "q_dist", "q_time", "head", "tail", "changed", "last_change", "counters", "clock", "result",
+        "rows", "cols", "landscape_rates", "weather_index", "arrival", "phase", "classes", "tables",
+        "heap", "smoulder", "counters", "marks", "clock", "result",
     )  # fmt: skip
 
-    def __init__(self, scenario: Scenario, precision: TimePrecision) -> None:
+    def __init__(self, scenario: Scenario, landscape_rates: LandscapeRates, precision: TimePrecision) -> None:
         rows, cols = scenario.grid.rows, scenario.grid.cols
+        if rows * cols > _front.MAX_CELLS or landscape_rates.class_count > _front.MAX_CLASSES:
+            raise InvalidInputError(f"the atomic form holds at most {_front.MAX_CELLS:,} cells and "
+                                    f"{_front.MAX_CLASSES:,} site classes, got {rows * cols:,} and "
+                                    f"{landscape_rates.class_count:,}")  # fmt: skip
         self.rows, self.cols = rows, cols
-        self.distances = np.array(distances_m(scenario.grid.cell_size_m))
-        self.rates = np.zeros(8)  # no spread until the Rothermel model's first table comes
+        self.landscape_rates = landscape_rates
+        self.classes = landscape_rates.classes
+        count = max(landscape_rates.class_count, 1)
+        self.weather_index = -1
+        # (delays, rates, distances kept at the last change, their done bits): no spread until the
+        # Rothermel model's first table comes.
+        self.tables = (np.full((count, 8), np.inf), np.zeros((count, 8)), np.zeros((0, 8)), np.zeros(0, np.uint8))
         self.arrival = np.full(rows * cols, np.nan, dtype=np.dtype(precision.value))
         self.phase = np.zeros(rows * cols, dtype=np.uint8)
-        for row, col in scenario.nonflammable:
-            self.phase[row * cols + col] = _front.NONFLAMMABLE
-        self.counters = np.zeros(1, dtype=np.int64)  # cells ignited
+        self.phase[landscape_rates.nonflammable()] = _front.NONFLAMMABLE
+        self.counters = np.zeros(_front.COUNTERS, dtype=np.int64)
+        self.marks = np.full(1, -math.inf)  # latest time a smouldering cell turned to Ash
         self.result = np.zeros(2)
         self.clock = 0.0
-        self.head = np.zeros(8, dtype=np.int64)
-        self.tail = np.zeros(8, dtype=np.int64)
-        self.changed = np.zeros(8, dtype=np.int64)  # queue entries below this saw the last weather change
-        self.last_change = 0.0
-        # The queues hold the burning front, which grows with the fire's perimeter, not its area.
+        # The front grows with the fire's perimeter, not its area.
         capacity = 2 * (rows + cols) + 16
-        self.q_cell = np.zeros((8, capacity), dtype=np.int32 if rows * cols < 2**31 else np.int64)
-        self.q_dist = np.zeros((8, capacity))
-        self.q_time = np.full((8, capacity), np.inf)
+        self.heap = _entries(capacity)
+        self.smoulder = _entries(capacity)
 
-    def make_room(self) -> None:
-        """Move each queue's live messages to its start, and double the capacity if they fill half."""
-        live = self.tail - self.head
-        capacity = self.q_time.shape[1]
-        if live.max() + 8 > capacity // 2:
-            capacity *= 2
-        for name in ("q_cell", "q_dist", "q_time"):  # one at a time, so that one old copy is alive at once
-            old = getattr(self, name)
-            new = np.full((8, capacity), np.inf) if name == "q_time" else np.zeros((8, capacity), dtype=old.dtype)
-            for i in range(8):
-                new[i, : live[i]] = old[i, self.head[i] : self.tail[i]]
-            setattr(self, name, new)
-            del old
-        self.changed[:] = np.maximum(self.changed - self.head, 0)
-        self.head[:] = 0
-        self.tail[:] = live
+    @property
+    def size(self) -> int:
+        """Burning cells with a useful message left (heap entries)."""
+        return int(self.counters[_front.SIZE])
+
+    @property
+    def burning(self) -> int:
+        """Burning cells: on the heap or smouldering."""
+        return int(self.counters[_front.SIZE] + self.counters[_front.SMOULDERING])
+
+    def make_room(self, time_s: float) -> None:
+        """Settle the smouldering cells up to ``time_s`` (a time the run has reached), then double
+        whichever of the heap and the list is more than half full."""
+        self.settle(time_s)
+        if 2 * (self.counters[_front.SIZE] + 8) > self.heap[0].shape[0]:
+            self.heap = _grown(self.heap)
+        if 2 * (self.counters[_front.SMOULDERING] + 9) > self.smoulder[0].shape[0]:
+            self.smoulder = _grown(self.smoulder)
+
+    def settle(self, time_s: float) -> None:
+        _front.settle(time_s, self.phase, self.smoulder, self.counters, self.marks)
 
     @property
     def next_event_s(self) -> float:
-        return float(_front.next_time(self.q_time, self.head, self.tail))
+        return float(self.heap[0][0]) if self.size else math.inf
 
     def ignite(self, cell: int, time_s: float) -> None:
-        if (self.tail >= self.q_time.shape[1]).any():
-            self.make_room()
-        _front.ignite(cell, time_s, self.rows, self.cols, self.distances, self.rates, self.arrival, self.phase,
-                      self.q_cell, self.q_time, self.head, self.tail, self.counters)  # fmt: skip
+        if self.size + 1 > self.heap[0].shape[0] or self.counters[_front.SMOULDERING] + 1 > self.smoulder[0].shape[0]:
+            self.make_room(-math.inf)
+        _front.ignite_cell(cell, time_s, self.rows, self.cols, self.arrival, self.phase, self.classes, self.tables,
+                           self.heap, self.smoulder, self.counters)  # fmt: skip
 
     def run(self, t_limit: float, at_least_one: bool) -> tuple[int, float]:
-        """Send the front's messages before ``t_limit``; (messages sent, time of the last one)."""
+        """Run the front's events before ``t_limit``; (events run, time of the last one)."""
         sent, last = 0, -math.inf
         while True:
             status = _front.run_events(
-                t_limit, at_least_one and sent == 0, self.rows, self.cols, self.distances, self.rates,
-                self.arrival, self.phase, self.q_cell, self.q_time, self.head, self.tail, self.counters,
-                self.result,
+                t_limit, at_least_one and sent == 0, self.rows, self.cols, self.arrival, self.phase, self.classes,
+                self.tables, self.heap, self.smoulder, self.counters, self.result,
             )  # fmt: skip
             if self.result[0]:
                 sent += int(self.result[0])
                 last = float(self.result[1])
             if status == _front.DONE:
                 return sent, last
-            self.make_room()
+            self.make_room(last)
 
-    def change_rates(self, time_s: float, rates: np.ndarray) -> None:
-        _front.change_rates(time_s, self.last_change, self.rates, rates, self.distances, self.arrival, self.q_cell,
-                            self.q_dist, self.q_time, self.head, self.tail, self.changed)  # fmt: skip
-        self.rates = rates
-        self.last_change = time_s
+    def change_weather(self, time_s: float, weather_index: int) -> None:
+        """The weather entry ``weather_index`` comes into force at ``time_s`` (spec eq. 5)."""
+        self.settle(time_s)
+        table = self.landscape_rates
+        burning = self.burning
+        if table.class_count:
+            delays, rates = table.delays_s(weather_index), table.rates_mps[weather_index]
+        else:
+            delays, rates = self.tables[0], self.tables[1]
+        new_tables = (delays, rates, np.empty((burning, 8)), np.zeros(burning, dtype=np.uint8))
+        capacity = max(self.heap[0].shape[0], self.smoulder[0].shape[0], burning + 16)
+        heap, smoulder = _entries(capacity), _entries(capacity)
+        _front.change_rates(time_s, table.distances_m, self.tables, new_tables, self.rows, self.cols, self.phase,
+                            self.heap, self.smoulder, heap, smoulder, np.empty(burning, np.int64), self.counters,
+                            self.marks)  # fmt: skip
+        self.tables, self.heap, self.smoulder = new_tables, heap, smoulder
+        self.weather_index = weather_index
 
-    def messages_sent(self) -> np.ndarray:
-        """Per cell, how many neighbours a burning cell has sent their ignition (0 elsewhere)."""
-        phase = self.phase.astype(np.int64)
-        burning = (phase >= _front.BURNING) & (phase < _front.ASH)
-        return np.where(burning, phase - _front.BURNING, 0)
+    def messages_sent(self, time_s: float) -> tuple[np.ndarray, np.ndarray, float]:
+        """(cells, messages sent by ``time_s``) of the burning cells once settled at ``time_s`` (a time
+        the simulation has reached), a message to outside the grid counting as sent, and the time
+        the last of these messages left (-inf if none)."""
+        self.settle(time_s)
+        burning = self.burning
+        cells, sent = np.empty(burning, dtype=np.int64), np.empty(burning, dtype=np.int64)
+        latest = _front.messages_sent(time_s, self.rows, self.cols, self.tables, self.heap, self.smoulder,
+                                      self.counters, cells, sent)  # fmt: skip
+        return cells, sent, float(latest)
+
+    def end_time_s(self, time_s: float) -> float:
+        """Time of the model's last transition when the simulation has reached ``time_s``: its last
+        event, or a later message the front did not run as an event (one toward a burning
+        neighbour, or a smouldering cell's last)."""
+        latest = self.messages_sent(time_s)[2]
+        return max(self.clock, latest, float(self.marks[0]))
+
+    @property
+    def largest_front(self) -> int:
+        """The most burning cells (heap and smouldering) the front has held at once."""
+        return int(self.counters[_front.LARGEST])
 
     def model_nbytes(self) -> int:
-        """Bytes held by the state's arrays (per-cell arrays and the front's queues)."""
-        return sum(getattr(self, name).nbytes for name in self.__slots__ if isinstance(getattr(self, name), np.ndarray))
+        """Bytes of the arrays the state owns: per-cell arrival and phase, the front, the delays of
+        the weather in force. Not the class index (the landscape's layer as the model reads it) nor
+        the rates, a view of the landscape's table, which the Rothermel model holds."""
+        arrays = [self.arrival, self.phase, *self.tables, *self.heap, *self.smoulder, self.counters, self.marks]
+        return sum(array.nbytes for array in arrays if array.base is None)
+
+
+def _entries(capacity: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Arrays of front entries: (key or last departure, t_ref, cell, row of kept distances or -1)."""
+    return (np.full(capacity, np.inf), np.zeros(capacity), np.zeros(capacity, np.int64),
+            np.zeros(capacity, np.int64))  # fmt: skip
+
+
+def _grown(entries: tuple[np.ndarray, ...]) -> tuple[np.ndarray, ...]:
+    """The same entries in arrays of twice the capacity, copied one array at a time."""
+    grown = []
+    for old in entries:
+        new = np.full(2 * old.shape[0], np.inf) if not grown else np.zeros(2 * old.shape[0], dtype=old.dtype)
+        new[: old.shape[0]] = old
+        grown.append(new)
+    return tuple(grown)  # type: ignore[return-value]
 
 
 class ForestCellSpaceAtomic(Atomic):
@@ -128,9 +187,9 @@ class ForestCellSpaceAtomic(Atomic):
     ignite = InPort(IgnitionOrder)
     in_param = InPort(RatesTable, name="inParam")
 
-    def __init__(self, scenario: Scenario, precision: TimePrecision = TimePrecision.FLOAT64,
-                 name: str = "forest_cell_space") -> None:  # fmt: skip
-        super().__init__(name, CellSpaceState(scenario, precision))
+    def __init__(self, scenario: Scenario, landscape_rates: LandscapeRates,
+                 precision: TimePrecision = TimePrecision.FLOAT64, name: str = "forest_cell_space") -> None:  # fmt: skip
+        super().__init__(name, CellSpaceState(scenario, landscape_rates, precision))
         self.cols = scenario.grid.cols
 
     def ta(self, s: CellSpaceState) -> float:
@@ -154,7 +213,7 @@ class ForestCellSpaceAtomic(Atomic):
         # Both inputs carry the exact time they were sent; clock + e may be off in the last bit.
         s.clock += e
         for table in x.get(ForestCellSpaceAtomic.in_param, ()):
-            s.change_rates(table.time_s, np.array(table.rates_mps))
+            s.change_weather(table.time_s, table.weather_index)
             s.clock = table.time_s
         for order in x.get(ForestCellSpaceAtomic.ignite, ()):
             for cell in sorted(order.cells):
@@ -170,8 +229,9 @@ def build_atomic_model(
     top = Coupled("wildfire")
     igniter = top.add_component(Igniter(scenario))
     gis = top.add_component(GISInterface(scenario))
-    rothermel = top.add_component(RothermelModel(scenario))
-    space = ForestCellSpaceAtomic(scenario, precision)
+    landscape_rates = rates.landscape_rates(scenario)
+    rothermel = top.add_component(RothermelModel(landscape_rates))
+    space = ForestCellSpaceAtomic(scenario, landscape_rates, precision)
     top.add_component(space)
     top.connect(igniter, Igniter.ignite, space, ForestCellSpaceAtomic.ignite)
     top.connect(gis, GISInterface.weather, rothermel, RothermelModel.weather)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+import math
 import resource
 import time
 import tracemalloc
@@ -33,7 +35,8 @@ class _CoupledReader:
                 arrival[k] = state.arrival_s
         return arrival
 
-    def phases(self) -> np.ndarray:
+    def phases(self, time_s: float) -> np.ndarray:
+        """The map at ``time_s``, the time the simulation has reached."""
         phases = np.zeros(len(self.space.cells), dtype=np.uint8)
         for k, cell in enumerate(self.space.cells):
             state = cell.state
@@ -46,7 +49,8 @@ class _CoupledReader:
                 phases[k] = CellPhase.NONFLAMMABLE
         return phases
 
-    def end_time(self) -> float:
+    def end_time(self, time_s: float) -> float:
+        """Time of the last transition of a cell when the simulation has reached ``time_s``."""
         return max((cell.time_last for cell in self.space.cells), default=0.0)
 
 
@@ -63,17 +67,19 @@ class _AtomicReader:
     def arrival(self) -> np.ndarray:
         return self.state.arrival.astype(np.float64)
 
-    def phases(self) -> np.ndarray:
+    def phases(self, time_s: float) -> np.ndarray:
+        """The map at ``time_s``, the time the simulation has reached: a burning cell's sub-phase
+        counts the messages it has sent by then (the front skips those to burning neighbours)."""
         state = self.state
+        cells, sent, _ = state.messages_sent(time_s)  # first: it settles the cells that turned to Ash
         phases = np.zeros(state.phase.shape, dtype=np.uint8)
         phases[state.phase == _front.NONFLAMMABLE] = CellPhase.NONFLAMMABLE
         phases[state.phase == _front.ASH] = CellPhase.ASH
-        burning = (state.phase >= _front.BURNING) & (state.phase < _front.ASH)
-        phases[burning] = _BURNING_BY_SENT[state.messages_sent()[burning]]
+        phases[cells] = _BURNING_BY_SENT[sent]
         return phases
 
-    def end_time(self) -> float:
-        return self.state.clock
+    def end_time(self, time_s: float) -> float:
+        return self.state.end_time_s(time_s)
 
 
 def build_model(scenario: Scenario, form: Form, precision: TimePrecision = TimePrecision.FLOAT64) -> tuple[Coupled, _CoupledReader | _AtomicReader]:
@@ -97,7 +103,7 @@ def _run(scenario: Scenario, form: Form, precision: TimePrecision) -> FireResult
         if report_time > until:
             break
         simulator.run(until=report_time)
-        snapshots[report_time] = reader.phases().reshape(shape)
+        snapshots[report_time] = reader.phases(report_time).reshape(shape)
     simulator.run(until=until)
     finished = time.perf_counter()
     arrival = reader.arrival().reshape(shape)
@@ -106,7 +112,7 @@ def _run(scenario: Scenario, form: Form, precision: TimePrecision) -> FireResult
         form=form,
         arrival_time_s=arrival,
         snapshots=snapshots,
-        end_time_s=float(reader.end_time()),
+        end_time_s=float(reader.end_time(until)),
         ignited_cells=int(np.count_nonzero(~np.isnan(arrival))),
         wall_s=finished - started,
         simulate_s=finished - built,
@@ -121,7 +127,9 @@ _warmed_up = False
 
 
 def warm_up() -> None:
-    """Compile the atomic form's inner loop once (numba caches it on disk), outside any measurement."""
+    """Compile the atomic form's inner loop once (numba caches it on disk), outside any measurement:
+    for both precisions, and for each kind of class index a landscape may give (one class as a
+    broadcast view; a uint16 or a uint32 index per cell)."""
     global _warmed_up
     if _warmed_up:
         return
@@ -135,8 +143,19 @@ def warm_up() -> None:
         ignitions=(Ignition(1, 1, 0.0),),
         report_times_s=(0.5,),
     )
-    _run(tiny, Form.ATOMIC, TimePrecision.FLOAT64)
-    _run(tiny, Form.ATOMIC, TimePrecision.FLOAT32)
+    patchy = dataclasses.replace(tiny, nonflammable=((0, 0),))  # a class index per cell
+    for precision in TimePrecision:
+        for scenario, index_dtype in ((tiny, None), (patchy, None), (patchy, np.uint32)):
+            top, reader = build_model(scenario, Form.ATOMIC, precision)
+            state = reader.state  # type: ignore[union-attr]
+            if index_dtype is not None:
+                # More than 65,535 classes give a uint32 index; the nonflammable cell is never read.
+                state.classes = state.classes.astype(index_dtype)
+            simulator = Simulator(top)
+            simulator.run(until=0.5)
+            reader.phases(0.5)
+            simulator.run()
+            reader.end_time(math.inf)
     _warmed_up = True
 
 
