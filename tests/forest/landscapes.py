@@ -25,9 +25,9 @@ FUEL_CODES = (1, 2, 3, 4, 5, 8, 9, 10, 101, 102, 104, 107, 122, 124, 142, 145, 1
 #: Codes of nonflammable cells: no data, and the nonburnable models NB1 (urban), NB8 (water), NB9 (bare).
 BARRIER_CODES = (NO_FUEL, 91, 98, 99)
 MOISTURE = FuelMoisture(dead_1h=0.06, dead_10h=0.07, dead_100h=0.08, live_herb=0.9, live_woody=1.2)
-#: A slow rate (m/s) of the fuels above: the unit of the generated scenarios' times, so that weather
+#: A typical rate (m/s) of the fuels above: the unit of the generated scenarios' times, so that weather
 #: changes and late ignitions fall while the fire is burning.
-SLOW_RATE_MPS = 0.02
+SLOW_RATE_MPS = 0.1
 
 
 def patchwork(rows: int, cols: int, codes: tuple[int, ...], patches: int, rng: np.random.Generator) -> np.ndarray:
@@ -150,13 +150,14 @@ def heterogeneous_scenarios(draw: st.DrawFn, *, max_side: int, max_weather: int 
     if not cells:  # all barrier: start again from a landscape with no road and no holes
         land = landscape(rows, cols, cell_size, np.random.default_rng(seed))
         cells = flammable_cells(land)
-    # Times in units of the time a slow fire takes to cross one cell, over the time to cross the grid.
+    # Times in units of the time a typical fire takes to cross one cell, up to the time to cross the grid.
     unit_s = cell_size / SLOW_RATE_MPS
     span = st.floats(0.0, float(max(rows, cols)))
     sources = draw(st.lists(st.sampled_from(cells), min_size=1, max_size=3, unique=True), label="ignited cells")
     ignitions = [Ignition(row, col, 0.0 if k == 0 else draw(span, label="ignition time") * unit_s)
                  for k, (row, col) in enumerate(sources)]  # fmt: skip
-    changes = sorted(draw(st.lists(span.filter(lambda x: x > 0.0), max_size=max_weather - 1, unique=True), label="changes"))
+    changes = sorted(draw(st.lists(span.filter(lambda x: x > 0.0), min_size=1, max_size=max_weather - 1, unique=True),
+                          label="changes"))
     winds = draw(st.lists(st.tuples(st.floats(0.0, 10.0), st.floats(0.0, 359.9)), min_size=len(changes) + 1,
                           max_size=len(changes) + 1), label="winds (m/s, from deg)")  # fmt: skip
     weather = [WeatherEntry(time * unit_s, speed, direction)

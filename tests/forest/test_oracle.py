@@ -103,22 +103,25 @@ def assert_heterogeneous(scenario: Scenario) -> None:
 
 
 # --- The oracle's own arithmetic, by hand -------------------------------------------------------------
+# The numbers are chosen so that every step is exact in binary floating point: the times must be
+# exactly the hand-worked ones.
 
 
 def test_travel_without_weather_change_is_distance_over_rate() -> None:
-    assert travel_end_s(3.0, 10.0, [2.0], [0.0]) == pytest.approx(8.0, rel=1e-15)  # eq. 4, exact in binary
+    assert travel_end_s(3.0, 10.0, [2.0], [0.0]) == 8.0  # eq. 4
 
 
 def test_travel_keeps_the_distance_left_at_a_change() -> None:
     """10 m at 1 m/s from t = 0; at t = 4 the rate becomes 3 m/s with 6 m left: 2 s more (eq. 5).
     A restart from zero would give 4 + 10/3."""
-    assert travel_end_s(0.0, 10.0, [1.0, 3.0], [0.0, 4.0]) == pytest.approx(6.0, rel=1e-15)
+    assert travel_end_s(0.0, 10.0, [1.0, 3.0], [0.0, 4.0]) == 6.0
 
 
 def test_travel_over_several_changes_and_a_pause() -> None:
-    """Leaving at 1 s with 10 m: 2 m/s until 2 (2 m), stopped until 5, 1 m/s until 7 (2 m), then
-    0.5 m/s for the last 6 m: 12 s more, arrival at 19 s."""
-    assert travel_end_s(1.0, 10.0, [9.0, 2.0, 0.0, 1.0, 0.5], [0.0, 0.5, 2.0, 5.0, 7.0]) == pytest.approx(19.0, rel=1e-15)
+    """Leaving at 1 s (the 9 m/s before it does not count) with 10 m: 2 m/s until 2 (2 m), stopped
+    until 5, 1 m/s until 7 (2 m), then 0.5 m/s for the last 6 m: 12 s more, arrival at 19 s."""
+    rates, changes = [9.0, 2.0, 0.0, 1.0, 0.5], [0.0, 0.5, 2.0, 5.0, 7.0]
+    assert travel_end_s(1.0, 10.0, rates, changes) == 19.0
 
 
 def test_travel_under_a_zero_rate_for_ever_never_arrives() -> None:
@@ -127,16 +130,29 @@ def test_travel_under_a_zero_rate_for_ever_never_arrives() -> None:
 
 
 def test_travel_leaving_at_a_change_goes_at_the_new_rate() -> None:
-    assert travel_end_s(4.0, 6.0, [1.0, 3.0], [0.0, 4.0]) == pytest.approx(6.0, rel=1e-15)
+    assert travel_end_s(4.0, 6.0, [1.0, 3.0], [0.0, 4.0]) == 6.0
 
 
 def test_oracle_on_a_chain_by_hand() -> None:
-    """One row of three cells of side 2 m, lit at the west end: the east neighbour is reached at
-    2 / R_E and the next at twice that, R_E from the fire package (calm, flat: the same for all)."""
-    scenario = Scenario(name="chain", grid=Grid(1, 3, 2.0), fuel_model=1, moisture=MOISTURE, terrain=Terrain(0.0, 0.0),
-                        weather=(WeatherEntry(0.0, 0.0, 0.0),), ignitions=(Ignition(0, 0, 0.0),))  # fmt: skip
-    rate = float(surface_fire(1, MOISTURE, 0.0, 0.0, 0.0, 0.0).ros_max_mps)  # calm and flat: a circle
-    np.testing.assert_allclose(arrival_times(scenario), [[0.0, 2.0 / rate, 4.0 / rate]], rtol=1e-12)
+    """One row of cells of side 2 m with fuels FM3, FM8, FM1, lit at the west end; a west wind of
+    2 m/s drops to 0.5 m/s when the first message is half-way. By hand: that message covers the
+    last 1 m at FM3's new rate toward the east (eq. 5); the second leaves at once at FM8's (its
+    sender's) rate under the new wind. Rates toward E (index 2) from the fire package, cell by cell."""
+    fuel = np.array([[3, 8, 1]], dtype=np.int16)
+    land = Landscape(fuel=fuel, slope=np.zeros((1, 3)), aspect_deg=np.zeros((1, 3)), slope_units=SlopeUnits.DEGREES,
+                     cell_size_m=2.0)  # fmt: skip
+
+    def rate_east(code: int, wind_mps: float) -> float:
+        return float(surface_fire(code, MOISTURE, wind_mps, 270.0, 0.0, 0.0).neighbour_rates()[2])
+
+    half_way_s = 1.0 / rate_east(3, 2.0)
+    scenario = Scenario(name="chain", moisture=MOISTURE, landscape=land, ignitions=(Ignition(0, 0, 0.0),),
+                        weather=(WeatherEntry(0.0, 2.0, 270.0), WeatherEntry(half_way_s, 0.5, 270.0)))  # fmt: skip
+    second_s = half_way_s + 1.0 / rate_east(3, 0.5)
+    third_s = second_s + 2.0 / rate_east(8, 0.5)
+    # The oracle's rates come from the same formulas on arrays rather than scalars, which numpy may
+    # round differently in the last bit: 1e-12 is far above that and far below a wrong rate or step.
+    np.testing.assert_allclose(arrival_times(scenario), [[0.0, second_s, third_s]], rtol=1e-12)
 
 
 # --- Uniform landscapes ----------------------------------------------------------------------------------
