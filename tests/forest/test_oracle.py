@@ -51,13 +51,14 @@ from dataclasses import replace
 import numpy as np
 import pytest
 from hypothesis import Phase, given, settings
+from hypothesis import strategies as st
 
 from firedevs.fire import FuelMoisture, get_fuel_model, surface_fire
 from firedevs.forest.run import simulate
 from firedevs.forest.scenario import BUILTIN_SCENARIOS, Form, Grid, Ignition, Scenario, Terrain, WeatherEntry
 from firedevs.gis import NO_FUEL, Landscape, SlopeUnits
 from tests.forest import landscapes
-from tests.forest.oracle import arrival_times, rates_by_weather, travel_end_s
+from tests.forest.oracle import COMPASS_OFFSETS, arrival_times, rates_by_weather, travel_end_s
 
 # Each arrival is a sum of delays along a path, with the distance left at each weather change
 # (d - R (t_change - t_ref)) in between. The oracle adds the same real numbers in another order and,
@@ -153,6 +154,63 @@ def test_oracle_on_a_chain_by_hand() -> None:
     # The oracle's rates come from the same formulas on arrays rather than scalars, which numpy may
     # round differently in the last bit: 1e-12 is far above that and far below a wrong rate or step.
     np.testing.assert_allclose(arrival_times(scenario), [[0.0, second_s, third_s]], rtol=1e-12)
+
+
+@settings(max_examples=200)
+@given(
+    depart=st.floats(0.0, 100.0),
+    later_by=st.floats(0.0, 50.0),
+    distance=st.floats(0.01, 30.0),
+    rates=st.lists(st.floats(0.0, 5.0), min_size=1, max_size=5),
+    gaps=st.lists(st.floats(0.01, 40.0), min_size=4, max_size=4),
+)
+def test_travel_is_fifo(depart: float, later_by: float, distance: float, rates: list[float], gaps: list[float]) -> None:
+    """A message that leaves later never arrives earlier: what makes Dijkstra exact on these
+    time-dependent edges (oracle.py)."""
+    changes = [0.0]
+    for gap in gaps[: len(rates) - 1]:
+        changes.append(changes[-1] + gap)
+    first = travel_end_s(depart, distance, rates, changes)
+    second = travel_end_s(depart + later_by, distance, rates, changes)
+    # Two messages that arrive together in real numbers may round a few ulps apart either way.
+    assert first <= second or first == pytest.approx(second, rel=1e-12)
+
+
+def relaxed_to_a_fixed_point(scenario: Scenario) -> np.ndarray:
+    """Arrival times by relaxing every edge again and again until nothing changes (Bellman-Ford):
+    no order of settling is assumed, so it checks the oracle's claim that Dijkstra's order is exact."""
+    landscape = scenario.cell_landscape()
+    rows, cols = landscape.rows, landscape.cols
+    blocked = landscape.nonflammable()
+    rates = rates_by_weather(scenario)
+    changes = [weather.time_s for weather in scenario.weather]
+    best = np.full((rows, cols), math.inf)
+    for ignition in scenario.ignitions:
+        best[ignition.row, ignition.col] = min(best[ignition.row, ignition.col], ignition.time_s)
+    steps = [(d_row, d_col, landscape.cell_size_m * math.hypot(d_row, d_col)) for d_row, d_col in COMPASS_OFFSETS]
+    for _ in range(rows * cols):  # a shortest path visits each cell at most once
+        before = best.copy()
+        for row in range(rows):
+            for col in range(cols):
+                if best[row, col] == math.inf:
+                    continue
+                for i, (d_row, d_col, distance) in enumerate(steps):
+                    r, c = row + d_row, col + d_col
+                    if 0 <= r < rows and 0 <= c < cols and not blocked[r, c]:
+                        reached = travel_end_s(best[row, col], distance, rates[:, row, col, i].tolist(), changes)
+                        best[r, c] = min(best[r, c], reached)
+        if np.array_equal(best, before):
+            break
+    return np.where(np.isinf(best), np.nan, best)
+
+
+@settings(max_examples=25)
+@given(scenario=landscapes.heterogeneous_scenarios(max_side=9))
+def test_oracle_settling_order_is_exact(scenario: Scenario) -> None:
+    expected = relaxed_to_a_fixed_point(scenario)
+    np.testing.assert_array_equal(np.isnan(arrival_times(scenario)), np.isnan(expected))
+    # Both sum the same delays along the same shortest paths; only ties broken otherwise can round apart.
+    np.testing.assert_allclose(arrival_times(scenario), expected, rtol=RTOL, atol=0)
 
 
 # --- Uniform landscapes ----------------------------------------------------------------------------------
