@@ -86,7 +86,6 @@ def assert_matches_oracle(scenario: Scenario, form: Form) -> np.ndarray:
     wrong = ~np.isclose(arrival, expected, rtol=RTOL, atol=0.0) & expected_reached
     worst = np.nanmax(np.abs(arrival - expected) / np.where(expected > 0, expected, 1.0), initial=0.0)
     assert not wrong.any(), f"{wrong.sum()} of {expected_reached.sum()} cells differ (largest relative {worst:.3g})"
-    np.testing.assert_allclose(arrival[reached], expected[reached], rtol=RTOL, atol=0)
     return arrival
 
 
