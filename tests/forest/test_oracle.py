@@ -15,8 +15,11 @@ at different times and winds that change speed and direction mid-fire.
 
 The heterogeneous tests are marked xfail (strict) on this branch: its models still read one fuel
 model and terrain for the whole grid, so they cannot run a per-cell landscape at all (AttributeError:
-the scenario's ``terrain`` is None). They must pass once the models are per-cell (branch l-front);
-strict, so that the marks cannot outlive the fix.
+the scenario's ``terrain`` is None). Given instead the first ignited cell's fuel, slope and aspect
+everywhere, they get 1,214 of 1,296 cells wrong on the patchwork below, 1,011 of 1,020 on the
+steep terrain, 955 of 964 with the roads, 1,551 of 1,561 with the holes, 375 of 576 on the wet
+fuel. All pass against the per-cell models of branch l-front (6748e3f); the marks are strict, so
+that they cannot outlive the fix.
 
 Wrong models these tests catch:
 
@@ -29,9 +32,15 @@ Wrong models these tests catch:
   makes five tests fail in its form, and only those: ``test_wind_shifts_match_shortest_paths`` for
   its three wind shifts (856, 576 and 848 of 899 cells differ, by up to 20, 13 and 35 %),
   ``test_late_ignitions_under_wind_shifts`` (756 of 816 cells, up to 125 %) and
-  ``test_paper_60_with_wind_shifts`` (2,572 of 3,600 cells, up to 5 %). With per-cell models the
-  heterogeneous tests with wind shifts below catch it as well. The oracle's own eq. 5 arithmetic
-  is checked against hand-worked numbers in the ``test_travel_*`` tests.
+  ``test_paper_60_with_wind_shifts`` (2,572 of 3,600 cells, up to 5 %). The same patches on the
+  per-cell models of branch l-front (at 6748e3f, merged in a scratch worktree; there the atomic
+  line is ``left = dist - old_rates[k, i] * (t_change - t_ref)``) make 12 tests fail in each form:
+  those five, and every heterogeneous test below (``test_patchwork_with_wind_shifts``: 1,267 of
+  1,296 cells; ``test_steep_terrain_with_smooth_aspect``, both units: 988 of 1,020;
+  ``test_roads_with_gaps``: 873 of 964; ``test_nodata_holes_and_several_ignitions``: 1,466 of
+  1,561; ``test_fuel_too_wet_to_spread``: 418 of 476; ``test_generated_landscapes_*``: on a
+  generated example). The oracle's own eq. 5 arithmetic is checked against hand-worked numbers in
+  the ``test_travel_*`` tests.
 - **A message travelling at one rate for the whole grid** (this branch's models, were they given a
   per-cell landscape) **or at its receiver's rate**: every heterogeneous test below, hand-built and
   generated (checked by running them, scratch only, against the oracle itself with its rates
