@@ -47,9 +47,11 @@ Wrong models these tests catch:
   replaced by the first ignited cell's everywhere, or by the receiver's: all 14 fail, the uniform
   ones pass).
 - **Per-cell rates fed to one FIFO queue per direction** (messages leaving out of order, the bug
-  the issue reports: 6,234 wrong cells of 6,400 on an 80 x 80 patchwork): expected to fail every
-  heterogeneous test, since in a patchwork a slow cell's message holds up a fast one's; not
-  checked here with a patched model.
+  the issue reports): checked by patching, in a scratch worktree, this branch's atomic form to take
+  per-cell rates into its FIFO queues (``_front.ignite`` and ``change_rates`` reading
+  ``rates[cell, i]`` from the oracle's own table): every heterogeneous atomic test fails
+  (``test_patchwork_with_wind_shifts``: 1,210 of 1,296 cells, by up to a factor of 9;
+  ``test_fuel_too_wet_to_spread``: 432 cells not reached at all), every uniform one passes.
 """
 
 from __future__ import annotations
