@@ -448,6 +448,24 @@ def test_fuel_too_wet_to_spread(form: Form) -> None:
     np.testing.assert_array_equal(~np.isnan(arrival), fm3 | touching)
 
 
+@NEEDS_PER_CELL_MODELS
+def test_large_landscape_atomic() -> None:
+    """The atomic form (the coupled one is too slow at this size) on 120 x 150 cells of 30 m: a
+    patchwork of every test fuel, slopes to 45 degrees, a road with two gaps, nodata holes, four
+    ignitions over two hours and the wind turning four times."""
+    land = landscapes.landscape(120, 150, 30.0, np.random.default_rng(2026), patches=40, max_slope_deg=45.0,
+                                road_gaps=2, holes=8)  # fmt: skip
+    cells = landscapes.flammable_cells(land)
+    picks = [cells[k] for k in np.random.default_rng(2027).choice(len(cells), 4, replace=False)]
+    times = (0.0, 1800.0, 3600.0, 7200.0)
+    ignitions = tuple(Ignition(row, col, time) for (row, col), time in zip(picks, times, strict=True))
+    weather = _weather((0.0, 3.0, 270.0), (2400.0, 7.0, 300.0), (5000.0, 2.0, 30.0), (9000.0, 5.0, 180.0),
+                       (15000.0, 1.0, 90.0))  # fmt: skip
+    scenario = on_landscape(land, weather, ignitions)
+    assert_heterogeneous(scenario)
+    assert_changes_mid_fire(assert_matches_oracle(scenario, Form.ATOMIC), scenario)
+
+
 # --- Heterogeneous landscapes, generated -----------------------------------------------------------------
 
 # A failing example is already small (bounded sizes) and each one is a simulation: shrinking would
@@ -456,14 +474,14 @@ NO_SHRINK = (Phase.explicit, Phase.generate)
 
 
 @NEEDS_PER_CELL_MODELS
-@settings(max_examples=30, phases=NO_SHRINK)
+@settings(max_examples=100, phases=NO_SHRINK)
 @given(scenario=landscapes.heterogeneous_scenarios(max_side=48))
 def test_generated_landscapes_atomic(scenario: Scenario) -> None:
     assert_matches_oracle(scenario, Form.ATOMIC)
 
 
 @NEEDS_PER_CELL_MODELS
-@settings(max_examples=12, phases=NO_SHRINK)
-@given(scenario=landscapes.heterogeneous_scenarios(max_side=20))
+@settings(max_examples=40, phases=NO_SHRINK)
+@given(scenario=landscapes.heterogeneous_scenarios(max_side=24))
 def test_generated_landscapes_coupled(scenario: Scenario) -> None:
     assert_matches_oracle(scenario, Form.COUPLED)
