@@ -18,40 +18,39 @@ model and terrain for the whole grid, so they cannot run a per-cell landscape at
 the scenario's ``terrain`` is None). Given instead the first ignited cell's fuel, slope and aspect
 everywhere, they get 1,214 of 1,296 cells wrong on the patchwork below, 1,011 of 1,020 on the
 steep terrain, 955 of 964 with the roads, 1,551 of 1,561 with the holes, 375 of 576 on the wet
-fuel. All pass against the per-cell models of branch l-front (6748e3f); the marks are strict, so
-that they cannot outlive the fix.
+fuel. All pass against the per-cell models of branch l-front (6748e3f, merged in a scratch
+worktree); the marks are strict, so that they cannot outlive the fix.
 
-Wrong models these tests catch:
+Wrong models these tests catch (each checked by patching a model by hand, running this module and
+reverting; nothing of it committed):
 
 - **A weather change that restarts every distance from zero** (a message in flight forgets how far
-  it had come and has the whole d_i to go at the new rate). Checked by patching this branch's models
-  by hand, running this module and reverting. Atomic form: in ``_front.change_rates``, the line
-  ``left = dist - old_rates[i] * (t_change - t_ref)`` replaced by ``left = distances[i]``. Coupled
-  form: in ``ForestCell.delta_ext`` (``cell.py``, on InPar), ``s.distances[i] =
-  remaining_distance(...)`` replaced by ``s.distances[i] = self.context.distances[i]``. Each patch
-  makes five tests fail in its form, and only those: ``test_wind_shifts_match_shortest_paths`` for
-  its three wind shifts (856, 576 and 848 of 899 cells differ, by up to 20, 13 and 35 %),
-  ``test_late_ignitions_under_wind_shifts`` (756 of 816 cells, up to 125 %) and
-  ``test_paper_60_with_wind_shifts`` (2,572 of 3,600 cells, up to 5 %). The same patches on the
-  per-cell models of branch l-front (at 6748e3f, merged in a scratch worktree; there the atomic
-  line is ``left = dist - old_rates[k, i] * (t_change - t_ref)``) make 12 tests fail in each form:
-  those five, and every heterogeneous test below (``test_patchwork_with_wind_shifts``: 1,267 of
-  1,296 cells; ``test_steep_terrain_with_smooth_aspect``, both units: 988 of 1,020;
+  it had come and has the whole d_i to go at the new rate). On this branch's models: in the atomic
+  form, ``_front.change_rates``'s line ``left = dist - old_rates[i] * (t_change - t_ref)`` replaced
+  by ``left = distances[i]``; in the coupled form, ``ForestCell.delta_ext`` (``cell.py``, on
+  InPar) setting ``s.distances[i] = self.context.distances[i]`` in place of
+  ``remaining_distance(...)``. Each patch makes five tests fail in its form, and only those:
+  ``test_wind_shifts_match_shortest_paths`` for its three wind shifts (856, 576 and 848 of 899
+  cells differ, by up to 20, 13 and 35 %), ``test_late_ignitions_under_wind_shifts`` (756 of 816,
+  up to 125 %) and ``test_paper_60_with_wind_shifts`` (2,572 of 3,600, up to 5 %). The same
+  patches on the per-cell models of l-front (6748e3f; there the atomic line is
+  ``left = dist - old_rates[k, i] * (t_change - t_ref)``) make every test with a wind shift fail in
+  its form, 13 atomic and 12 coupled: those five and every heterogeneous test below
+  (``test_large_landscape_atomic``: 17,644 of 17,737 cells; ``test_patchwork_with_wind_shifts``:
+  1,267 of 1,296; ``test_steep_terrain_with_smooth_aspect``, both units: 988 of 1,020;
   ``test_roads_with_gaps``: 873 of 964; ``test_nodata_holes_and_several_ignitions``: 1,466 of
-  1,561; ``test_fuel_too_wet_to_spread``: 418 of 476; ``test_generated_landscapes_*``: on a
-  generated example). The oracle's own eq. 5 arithmetic is checked against hand-worked numbers in
-  the ``test_travel_*`` tests.
-- **A message travelling at one rate for the whole grid** (this branch's models, were they given a
-  per-cell landscape) **or at its receiver's rate**: every heterogeneous test below, hand-built and
-  generated (checked by running them, scratch only, against the oracle itself with its rates
-  replaced by the first ignited cell's everywhere, or by the receiver's: all 14 fail, the uniform
-  ones pass).
+  1,561; ``test_fuel_too_wet_to_spread``: 418 of 476; ``test_generated_landscapes_*``). The
+  oracle's own eq. 5 arithmetic is checked against hand-worked numbers in the ``test_travel_*``
+  tests and ``test_oracle_on_a_chain_by_hand``.
 - **Per-cell rates fed to one FIFO queue per direction** (messages leaving out of order, the bug
-  the issue reports): checked by patching, in a scratch worktree, this branch's atomic form to take
-  per-cell rates into its FIFO queues (``_front.ignite`` and ``change_rates`` reading
-  ``rates[cell, i]`` from the oracle's own table): every heterogeneous atomic test fails
-  (``test_patchwork_with_wind_shifts``: 1,210 of 1,296 cells, by up to a factor of 9;
-  ``test_fuel_too_wet_to_spread``: 432 cells not reached at all), every uniform one passes.
+  the issue reports): this branch's atomic form patched to take per-cell rates into its FIFO
+  queues (``_front.ignite`` and ``change_rates`` reading ``rates[cell, i]``, from the oracle's
+  table) fails every heterogeneous atomic test (``test_large_landscape_atomic``: 17,627 of 17,737
+  cells, by up to a factor of 20; ``test_patchwork_with_wind_shifts``: 1,210 of 1,296;
+  ``test_fuel_too_wet_to_spread``: 432 cells never reached) and passes every uniform one.
+- **A message travelling at one rate for the whole grid, or at its receiver's rate**: the oracle
+  itself, its rates replaced by the first ignited cell's everywhere or by the receiver's, fails
+  all 15 heterogeneous tests and passes the uniform ones.
 """
 
 from __future__ import annotations
