@@ -27,7 +27,7 @@ BARRIER_CODES = (NO_FUEL, 91, 98, 99)
 MOISTURE = FuelMoisture(dead_1h=0.06, dead_10h=0.07, dead_100h=0.08, live_herb=0.9, live_woody=1.2)
 #: A typical rate (m/s) of the fuels above: the unit of the generated scenarios' times, so that weather
 #: changes and late ignitions fall while the fire is burning.
-SLOW_RATE_MPS = 0.1
+TYPICAL_RATE_MPS = 0.1
 
 
 def patchwork(rows: int, cols: int, codes: tuple[int, ...], patches: int, rng: np.random.Generator) -> np.ndarray:
@@ -151,7 +151,7 @@ def heterogeneous_scenarios(draw: st.DrawFn, *, max_side: int, max_weather: int 
         land = landscape(rows, cols, cell_size, np.random.default_rng(seed))
         cells = flammable_cells(land)
     # Times in units of the time a typical fire takes to cross one cell, up to the time to cross the grid.
-    unit_s = cell_size / SLOW_RATE_MPS
+    unit_s = cell_size / TYPICAL_RATE_MPS
     span = st.floats(0.0, float(max(rows, cols)))
     sources = draw(st.lists(st.sampled_from(cells), min_size=1, max_size=3, unique=True), label="ignited cells")
     ignitions = [Ignition(row, col, 0.0 if k == 0 else draw(span, label="ignition time") * unit_s)
