@@ -13,19 +13,17 @@ and Scott-Burgan models, smooth slope (up to 70 degrees, in degrees or percent) 
 fields, nonflammable roads with gaps, nodata holes, a fuel too wet to spread, several ignitions
 at different times and winds that change speed and direction mid-fire.
 
-The heterogeneous tests are marked xfail (strict) on this branch: its models still read one fuel
-model and terrain for the whole grid, so they cannot run a per-cell landscape at all (AttributeError:
-the scenario's ``terrain`` is None). Given instead the first ignited cell's fuel, slope and aspect
-everywhere, they get 1,214 of 1,296 cells wrong on the patchwork below, 1,011 of 1,020 on the
+The models before per-cell rates (one fuel model and terrain for the whole grid) could not run a
+per-cell landscape at all; given instead the first ignited cell's fuel, slope and aspect
+everywhere, they got 1,214 of 1,296 cells wrong on the patchwork below, 1,011 of 1,020 on the
 steep terrain, 955 of 964 with the roads, 1,551 of 1,561 with the holes, 375 of 576 on the wet
-fuel. All pass against the per-cell models of branch l-front (6748e3f, merged in a scratch
-worktree); the marks are strict, so that they cannot outlive the fix.
+fuel.
 
 Wrong models these tests catch (each checked by patching a model by hand, running this module and
 reverting; nothing of it committed):
 
 - **A weather change that restarts every distance from zero** (a message in flight forgets how far
-  it had come and has the whole d_i to go at the new rate). On this branch's models: in the atomic
+  it had come and has the whole d_i to go at the new rate). On the models with one rate table for the whole grid (before per-cell rates): in the atomic
   form, ``_front.change_rates``'s line ``left = dist - old_rates[i] * (t_change - t_ref)`` replaced
   by ``left = distances[i]``; in the coupled form, ``ForestCell.delta_ext`` (``cell.py``, on
   InPar) setting ``s.distances[i] = self.context.distances[i]`` in place of
@@ -33,7 +31,7 @@ reverting; nothing of it committed):
   ``test_wind_shifts_match_shortest_paths`` for its three wind shifts (856, 576 and 848 of 899
   cells differ, by up to 20, 13 and 35 %), ``test_late_ignitions_under_wind_shifts`` (756 of 816,
   up to 125 %) and ``test_paper_60_with_wind_shifts`` (2,572 of 3,600, up to 5 %). The same
-  patches on the per-cell models of l-front (6748e3f; there the atomic line is
+  patches on the per-cell models (there the atomic line is
   ``left = dist - old_rates[k, i] * (t_change - t_ref)``) make every test with a wind shift fail in
   its form, 13 atomic and 12 coupled: those five and every heterogeneous test below
   (``test_large_landscape_atomic``: 17,644 of 17,737 cells; ``test_patchwork_with_wind_shifts``:
@@ -43,7 +41,7 @@ reverting; nothing of it committed):
   oracle's own eq. 5 arithmetic is checked against hand-worked numbers in the ``test_travel_*``
   tests and ``test_oracle_on_a_chain_by_hand``.
 - **Per-cell rates fed to one FIFO queue per direction** (messages leaving out of order, the bug
-  the issue reports): this branch's atomic form patched to take per-cell rates into its FIFO
+  the issue reports): the FIFO-queue atomic form patched to take per-cell rates into its FIFO
   queues (``_front.ignite`` and ``change_rates`` reading ``rates[cell, i]``, from the oracle's
   table) fails every heterogeneous atomic test (``test_large_landscape_atomic``: 17,627 of 17,737
   cells, by up to a factor of 20; ``test_patchwork_with_wind_shifts``: 1,210 of 1,296;
@@ -81,7 +79,6 @@ from tests.forest.oracle import COMPASS_OFFSETS, arrival_times, rates_by_weather
 RTOL = 1e-9
 
 MOISTURE = landscapes.MOISTURE
-NEEDS_PER_CELL_MODELS = pytest.mark.xfail(strict=True, reason="needs per-cell rates from branch l-front")
 FORMS = pytest.mark.parametrize("form", [Form.COUPLED, Form.ATOMIC], ids=lambda form: form.value)
 
 
@@ -327,7 +324,7 @@ WIND_SHIFTS = {
 @FORMS
 @pytest.mark.parametrize("shift", WIND_SHIFTS, ids=str)
 def test_wind_shifts_match_shortest_paths(shift: str, form: Form) -> None:
-    """Uniform FM1 on a slope; the wind changes mid-fire (the eq. 5 case this branch's models handle)."""
+    """Uniform FM1 on a slope; the wind changes mid-fire (the eq. 5 case even the uniform-rate front handled)."""
     scenario = replace(uniform(31, 29, slope=(20.0, 135.0), ignition=(10, 12, 0.0)), weather=WIND_SHIFTS[shift])
     assert_changes_mid_fire(assert_matches_oracle(scenario, form), scenario)
 
@@ -360,7 +357,6 @@ def on_landscape(land: Landscape, weather: tuple[WeatherEntry, ...], ignitions: 
     return Scenario(name="oracle-landscape", moisture=moisture, weather=weather, ignitions=ignitions, landscape=land)
 
 
-@NEEDS_PER_CELL_MODELS
 @FORMS
 def test_patchwork_with_wind_shifts(form: Form) -> None:
     """A 36 x 36 patchwork of eight fuels (grass to litter), flat, the wind turning three times."""
@@ -372,7 +368,6 @@ def test_patchwork_with_wind_shifts(form: Form) -> None:
     assert_changes_mid_fire(assert_matches_oracle(scenario, form), scenario)
 
 
-@NEEDS_PER_CELL_MODELS
 @FORMS
 @pytest.mark.parametrize("units", SlopeUnits, ids=lambda units: units.value)
 def test_steep_terrain_with_smooth_aspect(units: SlopeUnits, form: Form) -> None:
@@ -385,7 +380,6 @@ def test_steep_terrain_with_smooth_aspect(units: SlopeUnits, form: Form) -> None
     assert_matches_oracle(scenario, form)
 
 
-@NEEDS_PER_CELL_MODELS
 @FORMS
 def test_roads_with_gaps(form: Form) -> None:
     """Two roads (urban NB1 and no data) across the grid, each with one 2-cell gap: the fire gets
@@ -406,7 +400,6 @@ def test_roads_with_gaps(form: Form) -> None:
     assert not np.isnan(arrival[31, 31])  # beyond both roads
 
 
-@NEEDS_PER_CELL_MODELS
 @FORMS
 def test_nodata_holes_and_several_ignitions(form: Form) -> None:
     """Nodata holes in a patchwork on a slope; ignitions at 0, 400 and 1500 s, the wind turning."""
@@ -422,7 +415,6 @@ def test_nodata_holes_and_several_ignitions(form: Form) -> None:
     assert_matches_oracle(scenario, form)
 
 
-@NEEDS_PER_CELL_MODELS
 @FORMS
 def test_fuel_too_wet_to_spread(form: Form) -> None:
     """Dead moisture 13 %: FM1 (extinction 12 %) has no spread, FM3 (25 %) burns. A block of FM1 in
@@ -447,7 +439,6 @@ def test_fuel_too_wet_to_spread(form: Form) -> None:
     np.testing.assert_array_equal(~np.isnan(arrival), fm3 | touching)
 
 
-@NEEDS_PER_CELL_MODELS
 def test_large_landscape_atomic() -> None:
     """The atomic form (the coupled one is too slow at this size) on 120 x 150 cells of 30 m: a
     patchwork of every test fuel, slopes to 45 degrees, a road with two gaps, nodata holes, four
@@ -472,14 +463,12 @@ def test_large_landscape_atomic() -> None:
 NO_SHRINK = (Phase.explicit, Phase.generate)
 
 
-@NEEDS_PER_CELL_MODELS
 @settings(max_examples=100, phases=NO_SHRINK)
 @given(scenario=landscapes.heterogeneous_scenarios(max_side=48))
 def test_generated_landscapes_atomic(scenario: Scenario) -> None:
     assert_matches_oracle(scenario, Form.ATOMIC)
 
 
-@NEEDS_PER_CELL_MODELS
 @settings(max_examples=40, phases=NO_SHRINK)
 @given(scenario=landscapes.heterogeneous_scenarios(max_side=24))
 def test_generated_landscapes_coupled(scenario: Scenario) -> None:
