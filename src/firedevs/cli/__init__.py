@@ -17,6 +17,7 @@ _COMMAND_MODULES = (
     "firedevs.cli.devs_commands",
     "firedevs.cli.fire_commands",
     "firedevs.cli.forest_commands",
+    "firedevs.cli.ensemble_commands",
 )
 
 

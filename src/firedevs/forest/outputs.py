@@ -82,6 +82,21 @@ def write_outputs(result: FireResult, out_dir: Path) -> list[Path]:
     `out_dir` may be missing, empty, or a previous firedevs output (it holds summary.json), which is then
     replaced; anything else raises an `OutputError` and nothing is written.
     """
+
+    def write_all(staging: Path) -> list[str]:
+        names = [writer(result, staging) for writer in _WRITERS]
+        return names + _write_head_fire(result, staging) + _write_maps(result, staging)
+
+    return write_directory(out_dir, write_all)
+
+
+def write_directory(out_dir: Path, write_all: Callable[[Path], list[str]]) -> list[Path]:
+    """Write a whole output directory at once: `write_all(staging)` writes the files (and returns their
+    names) into a temporary sibling of `out_dir`, renamed to `out_dir` once they are all written.
+
+    `out_dir` may be missing, empty, or a previous firedevs output (it holds summary.json), which is then
+    replaced; anything else raises an `OutputError` and nothing is written.
+    """
     out_dir = Path(out_dir)
     check_output_dir(out_dir)
     created_parents = _make_parents(out_dir.parent)
@@ -90,9 +105,7 @@ def write_outputs(result: FireResult, out_dir: Path) -> list[Path]:
         staging = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.", suffix=".partial", dir=out_dir.parent))
         # mkdtemp makes it private (0700); the output should get the permissions a mkdir would give it.
         staging.chmod(0o777 & ~_umask())
-        names = [writer(result, staging) for writer in _WRITERS]
-        names += _write_head_fire(result, staging)
-        names += _write_maps(result, staging)
+        names = write_all(staging)
         _move_into_place(staging, out_dir)
     except BaseException as error:
         # BaseException: a Ctrl-C in the middle must not leave a half-written directory either.
@@ -165,10 +178,7 @@ def _move_into_place(staging: Path, out_dir: Path) -> None:
 def georeference(result: FireResult) -> GeoReference:
     """Where the output rasters lie: the landscape's grid and CRS, else a local grid in metres (x east from
     the west edge, y north from the south edge, row 0 north) with no CRS."""
-    landscape = result.scenario.landscape
-    if landscape is not None and landscape.georef is not None:
-        return landscape.georef
-    return GeoReference.local(result.scenario.grid.rows, result.scenario.grid.cell_size_m)
+    return result.scenario.georeference()
 
 
 def _write(result: FireResult, path: Path, array: np.ndarray, description: str, units_name: str) -> None:

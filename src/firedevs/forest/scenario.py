@@ -33,7 +33,8 @@ from firedevs.fire import (
     WindLimit,
     get_fuel_model,
 )
-from firedevs.gis import NO_FUEL, Landscape, LandscapeSource, SlopeUnits, read_landscape
+from firedevs.fire.moisture import MAX_MOISTURE
+from firedevs.gis import NO_FUEL, GeoReference, Landscape, LandscapeSource, SlopeUnits, read_landscape, read_raster
 
 
 class Form(enum.Enum):
@@ -77,6 +78,68 @@ class Ignition:
     row: int
     col: int
     time_s: float
+
+
+class Distribution(enum.Enum):
+    """How an ensemble draws an offset of zero mean for an input, `spread` in the input's unit."""
+
+    NORMAL = "normal"  # spread: the standard deviation
+    UNIFORM = "uniform"  # spread: the half-width, offsets uniform in [-spread, spread)
+
+
+@dataclass(frozen=True)
+class InputSpread:
+    """The offset an ensemble adds to one input in each run: drawn from `distribution`, of size `spread`."""
+
+    distribution: Distribution
+    spread: float
+
+
+class IgnitionArea(enum.Enum):
+    """Where an ensemble's random ignitions fall; cells drawn uniformly, or weighted by a raster."""
+
+    POLYGON = "polygon"  # vertices in map coordinates (x, y): the cells whose centres are inside
+    POLYGON_CELLS = "polygon_cells"  # vertices in grid coordinates (row, col), cell (r, c) spanning [r, r+1) x [c, c+1)
+    RECTANGLE = "rectangle"  # (row_min, row_max, col_min, col_max), inclusive
+    RASTER = "raster"  # a GeoTIFF of weights on the grid: a cell is drawn with probability proportional to it
+
+
+@dataclass(frozen=True)
+class RandomIgnition:
+    """`count` distinct cells ignited at time 0 in each run, drawn from `area` (which replace the scenario's
+    ignitions).  `cells` and `weights` are filled by the scenario's checks: the flammable candidate cells,
+    (n, 2) int64 (row, col) sorted, and their probabilities (None: all equal)."""
+
+    area: IgnitionArea
+    vertices: tuple[tuple[float, float], ...] = ()
+    rectangle: tuple[int, int, int, int] | None = None
+    raster: Path | None = None
+    count: int = 1
+    cells: np.ndarray | None = field(default=None, init=False, compare=False, repr=False)
+    weights: np.ndarray | None = field(default=None, init=False, compare=False, repr=False)
+
+
+@dataclass(frozen=True)
+class EnsembleInputs:
+    """What an ensemble draws in each run (the scenario's `[ensemble]`); None leaves that input as it is.
+
+    The wind speed offset (m/s) is added to every weather entry's speed (clipped at 0), the wind direction
+    offset (degrees) to every entry's direction, the dead-moisture offset (fraction) to the 1-h, 10-h and
+    100-h moistures (clipped to [0, 3]); one draw of each per run, for the whole weather stream.
+    """
+
+    wind_speed_mps: InputSpread | None = None
+    wind_from_deg: InputSpread | None = None
+    dead_moisture: InputSpread | None = None
+    ignition: RandomIgnition | None = None
+
+
+#: The spread drawn for a scenario without [ensemble] (docs/ensemble.md): a normal wind speed error of
+#: 0.5 m/s and direction error of 15 degrees, the order of a forecast's wind error at a few hours' lead.
+DEFAULT_ENSEMBLE = EnsembleInputs(
+    wind_speed_mps=InputSpread(Distribution.NORMAL, 0.5),
+    wind_from_deg=InputSpread(Distribution.NORMAL, 15.0),
+)
 
 
 # A scenario name becomes part of a directory name (firedevs-out/<name>-<form>), so it must be a safe one.
@@ -123,6 +186,8 @@ class Scenario:
     wind_adjustment_factor: float | None = None
     wind_limit: WindLimit = WindLimit.ROTHERMEL_1972
     herbaceous_transfer: HerbaceousTransfer = HerbaceousTransfer.SCOTT_BURGAN_2005
+    #: What `firedevs ensemble` draws in each run; None: its DEFAULT_ENSEMBLE.
+    ensemble: EnsembleInputs | None = None
     # What equality compares of the landscape: the files it was read from, else the value itself (identity).
     _landscape_key: object = field(init=False, repr=False)
 
@@ -153,6 +218,16 @@ class Scenario:
         if self.length_to_breadth is not None:
             _set(self, "length_to_breadth", _real("[run] length_to_breadth", self.length_to_breadth, low=1.0))
         _check_spread_options(self)
+        if self.ensemble is not None:
+            _check_ensemble(self)
+
+    def georeference(self) -> GeoReference:
+        """Where the grid lies on the map: the landscape's grid and CRS, else a local grid in metres (x east
+        from the west edge, y north from the south edge, row 0 north) with no CRS."""
+        landscape = self.landscape
+        if landscape is not None and landscape.georef is not None:
+            return landscape.georef
+        return GeoReference.local(self.grid.rows, self.grid.cell_size_m)
 
     def spread_options(self) -> SpreadOptions:
         """The fire package's options for this scenario: wind height and adjustment, wind limit, herbaceous
@@ -406,6 +481,126 @@ def _report_times(times: object, until_s: float | None) -> tuple[float, ...]:
     return tuple(checked)
 
 
+# --- [ensemble] -----------------------------------------------------------------------------------------
+
+
+def _input_spread(where: str, value: object) -> InputSpread:
+    if not isinstance(value, InputSpread):
+        _fail(where, f"must be an InputSpread, got {_describe(value)}")
+    if not isinstance(value.distribution, Distribution):
+        _fail(f"{where} distribution", f"must be a Distribution, got {_describe(value.distribution)}")
+    return InputSpread(value.distribution, _real(f"{where} spread", value.spread, low=0.0))
+
+
+def _check_ensemble(scenario: Scenario) -> None:
+    inputs = scenario.ensemble
+    if not isinstance(inputs, EnsembleInputs):
+        _fail("[ensemble]", f"must be an EnsembleInputs, got {_describe(inputs)}")
+    checked = {key: None if getattr(inputs, key) is None else _input_spread(f"[ensemble] {key}", getattr(inputs, key))
+               for key in ("wind_speed_mps", "wind_from_deg", "dead_moisture")}  # fmt: skip
+    ignition = inputs.ignition
+    if ignition is not None:
+        ignition = _random_ignition(ignition, scenario)
+    _set(scenario, "ensemble", EnsembleInputs(**checked, ignition=ignition))
+
+
+def _random_ignition(ignition: object, scenario: Scenario) -> RandomIgnition:
+    where = "[ensemble.ignition]"
+    if not isinstance(ignition, RandomIgnition) or not isinstance(ignition.area, IgnitionArea):
+        _fail(where, f"must be a RandomIgnition, got {_describe(ignition)}")
+    grid = scenario.grid
+    key = f"{where} {ignition.area.value}"
+    weights = None
+    if ignition.area is IgnitionArea.RECTANGLE:
+        if ignition.rectangle is None or len(ignition.rectangle) != 4:
+            _fail(key, f"must be (row_min, row_max, col_min, col_max), got {_describe(ignition.rectangle)}")
+        row_min, row_max, col_min, col_max = (_integer(f"{key} {name}", value, low=0) for name, value in
+                                              zip(("row_min", "row_max", "col_min", "col_max"), ignition.rectangle))  # fmt: skip
+        if not (row_min <= row_max < grid.rows and col_min <= col_max < grid.cols):
+            _fail(key, f"rows {row_min} to {row_max}, cols {col_min} to {col_max} must be in order and inside the "
+                       f"grid (rows 0 to {grid.rows - 1}, cols 0 to {grid.cols - 1})")  # fmt: skip
+        mask = np.zeros((grid.rows, grid.cols), dtype=bool)
+        mask[row_min : row_max + 1, col_min : col_max + 1] = True
+        checked = replace(ignition, rectangle=(row_min, row_max, col_min, col_max))
+    elif ignition.area is IgnitionArea.RASTER:
+        if not isinstance(ignition.raster, Path):
+            _fail(key, f"must be a path to a GeoTIFF, got {_describe(ignition.raster)}")
+        try:
+            values, georef = read_raster(ignition.raster, "ignition probability")
+        except DataFileError as error:
+            _fail(key, str(error))
+        if values.shape != (grid.rows, grid.cols):
+            _fail(key, f"the raster has {values.shape[0]} x {values.shape[1]} cells, the grid {grid.rows} x {grid.cols}")
+        if scenario.landscape is not None and not np.allclose(georef.transform, scenario.georeference().transform,
+                                                               rtol=0.0, atol=1e-6 * grid.cell_size_m):  # fmt: skip
+            _fail(key, f"the raster's grid {georef.transform} is not the landscape's {scenario.georeference().transform}")
+        values = np.where(np.isnan(values), 0.0, values)  # no data: never drawn
+        if np.any(values < 0.0) or not np.all(np.isfinite(values)):
+            _fail(key, "weights must be finite and >= 0 (no data counts as 0)")
+        mask = values > 0.0
+        weights = values
+        checked = ignition
+    else:
+        checked = replace(ignition, vertices=_vertices(key, ignition, scenario))
+        mask = _inside_polygon(_grid_vertices(checked, scenario), grid.rows, grid.cols)
+    count = _integer(f"{where} count", ignition.count, low=1)
+    flammable = mask & ~np.asarray(scenario.cell_landscape().nonflammable())
+    cells = np.argwhere(flammable).astype(np.int64)
+    if cells.shape[0] < count:
+        _fail(key, f"holds {cells.shape[0]} flammable cell(s) with a weight > 0; {count} ignition(s) per run "
+                   "need at least as many")  # fmt: skip
+    checked = replace(checked, count=count)
+    _set(checked, "cells", cells)
+    if weights is not None:
+        chosen = weights[cells[:, 0], cells[:, 1]]
+        _set(checked, "weights", chosen / math.fsum(chosen.tolist()))
+    return checked
+
+
+def _vertices(key: str, ignition: RandomIgnition, scenario: Scenario) -> tuple[tuple[float, float], ...]:
+    vertices = ignition.vertices
+    if isinstance(vertices, (str, bytes)) or not hasattr(vertices, "__iter__") or len(vertices) < 3:
+        _fail(key, f"must be an array of at least 3 vertices, got {_describe(vertices)}")
+    checked = []
+    for number, vertex in enumerate(vertices, start=1):
+        if isinstance(vertex, (str, bytes)) or not hasattr(vertex, "__len__") or len(vertex) != 2:
+            _fail(f"{key} {number}", f"must be a pair of numbers, got {_describe(vertex)}")
+        checked.append((_real(f"{key} {number}", vertex[0]), _real(f"{key} {number}", vertex[1])))
+    grid_vertices = _grid_vertices(replace(ignition, vertices=tuple(checked)), scenario)
+    rows, cols = scenario.grid.rows, scenario.grid.cols
+    for number, (row, col) in enumerate(grid_vertices.tolist(), start=1):
+        if not (0.0 <= row <= rows and 0.0 <= col <= cols):
+            a, _, c, _, e, f = scenario.georeference().transform
+            extent = (f"rows 0 to {rows}, cols 0 to {cols}" if ignition.area is IgnitionArea.POLYGON_CELLS else
+                      f"x from {c:.10g} to {c + a * cols:.10g}, y from {f + e * rows:.10g} to {f:.10g}")  # fmt: skip
+            _fail(f"{key} {number}", f"vertex {checked[number - 1]} is outside the grid ({extent})")
+    return tuple(checked)
+
+
+def _grid_vertices(ignition: RandomIgnition, scenario: Scenario) -> np.ndarray:
+    """The polygon's vertices as (row, col) in grid coordinates (fractional)."""
+    vertices = np.array(ignition.vertices, dtype=np.float64)
+    if ignition.area is IgnitionArea.POLYGON_CELLS:
+        return vertices
+    a, _, c, _, e, f = scenario.georeference().transform
+    return np.column_stack(((vertices[:, 1] - f) / e, (vertices[:, 0] - c) / a))
+
+
+def _inside_polygon(vertices: np.ndarray, rows: int, cols: int) -> np.ndarray:
+    """A (rows, cols) mask of the cells whose centres are inside the polygon (even-odd rule)."""
+    centre_rows = np.arange(rows, dtype=np.float64)[:, None] + 0.5
+    centre_cols = np.arange(cols, dtype=np.float64)[None, :] + 0.5
+    inside = np.zeros((rows, cols), dtype=bool)
+    for (r0, c0), (r1, c1) in zip(vertices, np.roll(vertices, -1, axis=0)):
+        if r0 == r1:
+            continue  # a horizontal edge crosses no horizontal ray
+        # The ray from each centre towards +col crosses this edge when the centre's row is in [min, max).
+        spans = (np.minimum(r0, r1) <= centre_rows) & (centre_rows < np.maximum(r0, r1))
+        crossing_col = c0 + (centre_rows - r0) * (c1 - c0) / (r1 - r0)
+        inside ^= spans & (centre_cols < crossing_col)
+    return inside
+
+
 # --- TOML -----------------------------------------------------------------------------------------------
 
 # Keys of each table: (required, optional).
@@ -417,7 +612,10 @@ _TABLE_KEYS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
     "nonflammable": (("cells",), ()),
     "run": ((), ("until_s", "report_times_s", "length_to_breadth")),
     "spread": ((), ("wind_height", "wind_adjustment_factor", "wind_limit", "herbaceous_transfer")),
+    "ensemble": ((), ("wind_speed_mps", "wind_from_deg", "dead_moisture", "ignition")),
 }
+_ENSEMBLE_IGNITION_AREAS = tuple(area.value for area in IgnitionArea)
+_RECTANGLE_KEYS = ("row_min", "row_max", "col_min", "col_max")
 _LANDSCAPE_KEYS = {
     "lcp": (("lcp",), ()),
     "geotiff": (("fuel", "slope", "slope_units", "aspect"), ("elevation",)),
@@ -429,7 +627,7 @@ _ARRAY_KEYS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
 # Tables that a [landscape] replaces.
 _UNIFORM_LANDSCAPE = ("grid", "fuel", "terrain")
 _REQUIRED_TOP = ("name", "moisture", "weather", "ignition")
-_OPTIONAL_TOP = ("nonflammable", "run", "spread", "landscape", *_UNIFORM_LANDSCAPE)
+_OPTIONAL_TOP = ("nonflammable", "run", "spread", "landscape", "ensemble", *_UNIFORM_LANDSCAPE)
 
 
 def _check_keys(where: str, table: Mapping[str, Any], required: tuple[str, ...], optional: tuple[str, ...]) -> None:
@@ -532,6 +730,49 @@ def _ignition_from(number: int, entry: Mapping[str, Any], landscape: Landscape |
     return Ignition(row=row, col=col, time_s=entry["time_s"])
 
 
+def _ensemble_from(document: Mapping[str, Any], base_dir: Path) -> EnsembleInputs | None:
+    """The [ensemble] table, its raster path relative to `base_dir`; None when the file has none."""
+    if "ensemble" not in document:
+        return None
+    table = _table(document, "ensemble")
+    spreads = {}
+    for key in ("wind_speed_mps", "wind_from_deg", "dead_moisture"):
+        if key not in table:
+            continue
+        where = f"[ensemble] {key}"
+        entry = table[key]
+        if not isinstance(entry, dict):
+            _fail(where, f'must be a table {{ distribution = "normal", spread = ... }}, got {_describe(entry)}')
+        _check_keys(where, entry, ("distribution", "spread"), ())
+        kind = _choice(f"{where} distribution", entry["distribution"], tuple(d.value for d in Distribution))
+        spreads[key] = InputSpread(Distribution(kind), _real(f"{where} spread", entry["spread"], low=0.0))
+    ignition = None
+    if "ignition" in table:
+        entry = table["ignition"]
+        where = "[ensemble.ignition]"
+        if not isinstance(entry, dict):
+            _fail(where, f"must be a table [ensemble.ignition], got {_describe(entry)}")
+        _check_keys(where, entry, (), (*_ENSEMBLE_IGNITION_AREAS, "count"))
+        given = [key for key in _ENSEMBLE_IGNITION_AREAS if key in entry]
+        if len(given) != 1:
+            _fail(where, f"give exactly one of {', '.join(_ENSEMBLE_IGNITION_AREAS)}, got {len(given)}")
+        area = IgnitionArea(given[0])
+        value = entry[given[0]]
+        count = _integer(f"{where} count", entry.get("count", 1), low=1)
+        if area is IgnitionArea.RECTANGLE:
+            if not isinstance(value, dict):
+                _fail(f"{where} rectangle", f"must be a table {{ {', '.join(_RECTANGLE_KEYS)} }}, got {_describe(value)}")
+            _check_keys(f"{where} rectangle", value, _RECTANGLE_KEYS, ())
+            ignition = RandomIgnition(area, rectangle=tuple(value[k] for k in _RECTANGLE_KEYS), count=count)
+        elif area is IgnitionArea.RASTER:
+            ignition = RandomIgnition(area, raster=_path(f"{where} raster", value, base_dir), count=count)
+        else:
+            if not isinstance(value, list):
+                _fail(f"{where} {area.value}", f"must be an array of vertex pairs, got {_describe(value)}")
+            ignition = RandomIgnition(area, vertices=tuple(value), count=count)
+    return EnsembleInputs(**spreads, ignition=ignition)
+
+
 def scenario_from_dict(document: Mapping[str, Any], base_dir: str | os.PathLike[str] | None = None) -> Scenario:
     """A scenario from a parsed TOML document (a dict as tomllib returns it); a [landscape]'s relative
     paths are taken from `base_dir` (default: the working directory)."""
@@ -540,9 +781,10 @@ def scenario_from_dict(document: Mapping[str, Any], base_dir: str | os.PathLike[
     run = _table(document, "run")
     spread = _table(document, "spread")
     moisture = _moisture_from(_table(document, "moisture"))
+    base = Path.cwd() if base_dir is None else Path(base_dir)
     landscape = None
     if "landscape" in document:
-        landscape = _landscape_from(document, Path.cwd() if base_dir is None else Path(base_dir))
+        landscape = _landscape_from(document, base)
     else:
         missing = [key for key in _UNIFORM_LANDSCAPE if key not in document]
         if missing:
@@ -576,6 +818,7 @@ def scenario_from_dict(document: Mapping[str, Any], base_dir: str | os.PathLike[
         wind_limit=_option(spread, "wind_limit", WindLimit, WindLimit.ROTHERMEL_1972),
         herbaceous_transfer=_option(spread, "herbaceous_transfer", HerbaceousTransfer,
                                     HerbaceousTransfer.SCOTT_BURGAN_2005),  # fmt: skip
+        ensemble=_ensemble_from(document, base),
     )
 
 
@@ -682,7 +925,34 @@ def scenario_to_toml(scenario: Scenario, *, relative_to: str | os.PathLike[str] 
         lines.append(f"until_s = {_toml_float(scenario.until_s)}")
     if scenario.length_to_breadth is not None:
         lines.append(f"length_to_breadth = {_toml_float(scenario.length_to_breadth)}")
+    if scenario.ensemble is not None:
+        lines += ["", *_ensemble_lines(scenario.ensemble, relative_to)]
     return "\n".join(lines) + "\n"
+
+
+def _ensemble_lines(inputs: EnsembleInputs, relative_to: str | os.PathLike[str] | None) -> list[str]:
+    lines = ["[ensemble]"]
+    for key in ("wind_speed_mps", "wind_from_deg", "dead_moisture"):
+        spread = getattr(inputs, key)
+        if spread is not None:
+            lines.append(f'{key} = {{ distribution = "{spread.distribution.value}", '
+                         f"spread = {_toml_float(spread.spread)} }}")  # fmt: skip
+    ignition = inputs.ignition
+    if ignition is None:
+        return lines
+    lines += ["", "[ensemble.ignition]", f"count = {ignition.count}"]
+    if ignition.area is IgnitionArea.RECTANGLE:
+        lines.append("rectangle = { " + ", ".join(f"{k} = {v}" for k, v in zip(_RECTANGLE_KEYS, ignition.rectangle))
+                     + " }")  # fmt: skip
+    elif ignition.area is IgnitionArea.RASTER:
+        path = ignition.raster.absolute()
+        if relative_to is not None and path.is_relative_to(Path(relative_to).absolute()):
+            path = path.relative_to(Path(relative_to).absolute())
+        lines.append(f"raster = {_toml_string(str(path))}")
+    else:
+        pairs = ", ".join(f"[{_toml_float(a)}, {_toml_float(b)}]" for a, b in ignition.vertices)
+        lines.append(f"{ignition.area.value} = [{pairs}]")
+    return lines
 
 
 # --- Built-in scenarios ---------------------------------------------------------------------------------

@@ -5,7 +5,7 @@ The only package of firedevs that imports rasterio (and the vector stack: pyogri
 """
 
 from firedevs.gis._landscape import NO_FUEL, NONBURNABLE_CODES, GeoReference, Landscape, LandscapeSource, SlopeUnits
-from firedevs.gis._raster import read_geotiff_landscape, read_landscape, read_lcp, write_raster
+from firedevs.gis._raster import read_geotiff_landscape, read_landscape, read_lcp, read_raster, write_raster
 from firedevs.gis.farsite import (
     FarsiteFeature,
     FarsiteProject,
@@ -37,6 +37,7 @@ __all__ = [
     "read_geotiff_landscape",
     "read_landscape",
     "read_lcp",
+    "read_raster",
     "read_raws",
     "write_raster",
 ]

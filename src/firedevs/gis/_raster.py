@@ -309,6 +309,16 @@ def read_landscape(source: LandscapeSource) -> Landscape:
     return read_geotiff_landscape(source.fuel, source.slope, source.aspect, source.slope_units, source.elevation)
 
 
+def read_raster(path: str | os.PathLike[str], layer: str) -> tuple[np.ndarray, GeoReference]:
+    """A one-band north-up GeoTIFF as float64 values (NaN where it says no data) and its georeference;
+    `layer` names it in errors (a `DataFileError` naming the file)."""
+    band = _read_band(Path(path), layer)
+    _check_transform(_where(band.path, layer), band.transform, band.crs)
+    values = band.values.astype(np.float64)
+    values[band.nodata] = np.nan
+    return values, _georef(band)
+
+
 def write_raster(
     path: str | os.PathLike[str],
     array: np.ndarray,

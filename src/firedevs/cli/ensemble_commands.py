@@ -1,0 +1,73 @@
+"""`firedevs ensemble`: many runs of a scenario with drawn inputs, on a local or an existing Dask cluster,
+reduced to burn probability and arrival-time statistics (docs/ensemble.md)."""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+from pathlib import Path
+
+from firedevs.forest.scenario import BUILTIN_SCENARIOS
+
+DEFAULT_OUT_ROOT = Path("firedevs-out")
+DEFAULT_SEED = 0
+DEFAULT_BATCH = 4
+
+
+def _default_workers() -> int:
+    return max(1, len(os.sched_getaffinity(0)))
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add the `ensemble` sub-command."""
+    parser = subparsers.add_parser(
+        "ensemble",
+        help="run a scenario many times with drawn inputs (Dask) and write its burn probability",
+        description="Run N fires of a scenario with wind, moisture and ignitions drawn from its [ensemble] "
+        "section (without one: a normal spread of 0.5 m/s in wind speed and 15 degrees in wind direction), in "
+        "batches on a Dask cluster, and write burn_probability.tif, arrival_time_mean.tif, "
+        "arrival_time_p10/p50/p90.tif, runs.csv, burn_probability.png and summary.json into --out.  Each "
+        "finished batch is kept, so the same command run again after an interruption computes only the rest.",
+    )
+    parser.add_argument("scenario", help=f"a scenario TOML file or a built-in name ({', '.join(BUILTIN_SCENARIOS)})")
+    parser.add_argument("--runs", type=int, required=True, metavar="N", help="number of runs (>= 1)")
+    parser.add_argument("--seed", type=int, default=DEFAULT_SEED, metavar="S",
+                        help="seed of the draws; run i draws from SeedSequence([S, i]) (default: %(default)s)")
+    parser.add_argument("--until", type=float, metavar="SECONDS",
+                        help="stop each run at this time (default: the scenario's until_s, else the end of the fire)")
+    parser.add_argument("--scheduler", metavar="ADDRESS",
+                        help="an existing Dask scheduler (tcp://host:8786); default: a local cluster")
+    parser.add_argument("--workers", type=int, metavar="K", help="worker processes of the local cluster "
+                        "(default: the CPUs available); not with --scheduler")
+    parser.add_argument("--batch", type=int, default=DEFAULT_BATCH, metavar="B",
+                        help="runs per task (default: %(default)s)")
+    parser.add_argument("--out", type=Path, metavar="DIR", help="output directory (default: firedevs-out/<scenario>-ensemble)")
+    parser.set_defaults(func=_ensemble)
+
+
+def _ensemble(args: argparse.Namespace) -> int:
+    from firedevs.ensemble import EnsembleError, EnsemblePlan, run_ensemble
+    from firedevs.forest.scenario import load_scenario
+
+    if args.scheduler is not None and args.workers is not None:
+        raise EnsembleError("--workers: sets the size of a local cluster; an existing one (--scheduler) has its own")
+    if args.until is not None and not math.isfinite(args.until):
+        raise EnsembleError(f"--until: must be a finite number of seconds > 0, got {args.until}")
+    # The plan first: bad numbers are refused before the scenario's landscape is read.
+    until = args.until
+    plan_check = EnsemblePlan(args.runs, args.seed, until, args.batch)
+    scenario = load_scenario(args.scenario)
+    plan = EnsemblePlan(plan_check.runs, plan_check.seed, until if until is not None else scenario.until_s, args.batch)
+    out_dir = args.out if args.out is not None else DEFAULT_OUT_ROOT / f"{scenario.name}-ensemble"
+    workers = _default_workers() if args.workers is None else args.workers
+    result = run_ensemble(scenario, plan, out_dir, scheduler=args.scheduler, workers=workers)
+    if result is None:
+        print(f"{out_dir} already holds this ensemble's outputs; nothing to compute")
+        return 0
+    burned = [record.burned_ha for record in result.records]
+    print(f"scenario {scenario.name}: {plan.runs} runs (seed {plan.seed}), "
+          f"{result.computed_batches} of {plan.batch_count} batches computed now")  # fmt: skip
+    print(f"burned area: mean {sum(burned) / len(burned):.4g} ha, min {min(burned):.4g} ha, max {max(burned):.4g} ha")
+    print(f"wrote the outputs to {out_dir}")
+    return 0

@@ -1,0 +1,314 @@
+"""Run an ensemble: batches of runs as Dask tasks, each reduced to partial sums, stored as it completes.
+
+Without a scheduler address, a `dask.distributed.LocalCluster` of worker processes on loopback; with one,
+an existing cluster.  The scenario is scattered to the workers once.  Each finished batch is written
+atomically into a checkpoint directory beside the output (`.<out>.ensemble/`), so a restarted ensemble
+with the same arguments computes only the batches not yet there; once all are, the outputs are written
+at once (forest.outputs.write_directory) and the checkpoint removed.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import json
+import logging
+import math
+import os
+import shutil
+import sys
+import tempfile
+import time
+from collections.abc import Callable, Iterator, Sequence
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import TextIO
+
+import numpy as np
+
+from firedevs import __version__
+from firedevs.ensemble.draws import RunInputs, draw_inputs, member_scenario
+from firedevs.ensemble.sums import EnsembleError, PartialSums, arrival_bin_edges
+from firedevs.forest.scenario import Form, Scenario, scenario_to_toml
+
+#: How long (s) a client waits for a scheduler before it gives up: an unreachable address fails fast.
+CONNECT_TIMEOUT_S = 5
+MANIFEST_FILE = "manifest.json"
+# 1 ha = 10,000 m^2 (NIST SP 811, B.8), as in forest.result.
+_M2_PER_HA = 10_000.0
+
+
+@dataclass(frozen=True)
+class EnsemblePlan:
+    """The arguments that fix an ensemble's result: N runs, the seed, where runs stop (None: the end of
+    the fire), and the runs per batch (which fixes the checkpoint's files, not the result)."""
+
+    runs: int
+    seed: int
+    until_s: float | None
+    batch_size: int
+
+    def __post_init__(self) -> None:
+        if isinstance(self.runs, bool) or not isinstance(self.runs, int) or self.runs < 1:
+            raise EnsembleError(f"--runs: must be an integer >= 1, got {self.runs!r}")
+        if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
+            raise EnsembleError(f"--seed: must be an integer >= 0, got {self.seed!r}")
+        if self.until_s is not None and not (math.isfinite(self.until_s) and self.until_s > 0.0):
+            raise EnsembleError(f"--until: must be a finite number of seconds > 0, got {self.until_s!r}")
+        if isinstance(self.batch_size, bool) or not isinstance(self.batch_size, int) or self.batch_size < 1:
+            raise EnsembleError(f"--batch: must be an integer >= 1, got {self.batch_size!r}")
+
+    @property
+    def batch_count(self) -> int:
+        return -(-self.runs // self.batch_size)
+
+    def batch_runs(self, batch: int) -> range:
+        """The run indices of batch `batch`."""
+        return range(batch * self.batch_size, min(self.runs, (batch + 1) * self.batch_size))
+
+    def edges(self) -> np.ndarray:
+        return arrival_bin_edges(self.until_s)
+
+
+@dataclass(frozen=True)
+class RunRecord:
+    """One row of runs.csv: what the run drew and what it burned."""
+
+    inputs: RunInputs
+    burned_ha: float
+    end_time_s: float
+
+
+@dataclass(frozen=True)
+class BatchResult:
+    """A batch's runs reduced to partial sums, and their records in run order."""
+
+    batch: int
+    sums: PartialSums
+    records: tuple[RunRecord, ...]
+
+
+def run_one(scenario: Scenario, plan: EnsemblePlan, run: int) -> tuple[RunRecord, np.ndarray]:
+    """Run `run` of the ensemble, on its own: its record and arrival times (s, NaN: never ignited)."""
+    # Imported here: the simulator and its numba code load in the processes that simulate only.
+    from firedevs.forest.run import simulate
+
+    inputs = draw_inputs(scenario, plan.seed, run)
+    result = simulate(member_scenario(scenario, inputs, plan.until_s), Form.ATOMIC)
+    burned_cells = int(np.count_nonzero(~np.isnan(result.arrival_time_s)))
+    # Dividing last keeps round areas round, as FireResult does.
+    burned_ha = burned_cells * scenario.grid.cell_size_m**2 / _M2_PER_HA
+    return RunRecord(inputs, burned_ha, result.end_time_s), result.arrival_time_s
+
+
+def run_batch(scenario: Scenario, plan: EnsemblePlan, batch: int) -> BatchResult:
+    """The runs of batch `batch`, reduced in run order (a Dask task; also callable without Dask)."""
+    edges = plan.edges()
+    sums = PartialSums.empty((scenario.grid.rows, scenario.grid.cols), edges.size - 1)
+    records = []
+    for run in plan.batch_runs(batch):
+        record, arrival = run_one(scenario, plan, run)
+        sums = sums.merge(PartialSums.of_run(arrival, edges))
+        records.append(record)
+    return BatchResult(batch, sums, tuple(records))
+
+
+def merge_batches(batches: Sequence[BatchResult]) -> tuple[PartialSums, tuple[RunRecord, ...]]:
+    """All batches merged (in batch order; the sums are exact in any order) and all records in run order."""
+    ordered = sorted(batches, key=lambda batch: batch.batch)
+    total = ordered[0].sums
+    for batch in ordered[1:]:
+        total = total.merge(batch.sums)
+    return total, tuple(record for batch in ordered for record in batch.records)
+
+
+# --- The checkpoint -------------------------------------------------------------------------------------
+
+
+def manifest(scenario: Scenario, plan: EnsemblePlan) -> dict[str, object]:
+    """What a checkpoint must match to be resumed: the scenario as TOML, the plan, the software."""
+    return {"scenario_toml": scenario_to_toml(scenario), **asdict(plan), "firedevs_version": __version__}
+
+
+def checkpoint_dir(out_dir: Path) -> Path:
+    """Where the finished batches of the ensemble whose outputs go to `out_dir` are kept meanwhile."""
+    return out_dir.parent / f".{out_dir.name}.ensemble"
+
+
+def _write_atomically(path: Path, write: Callable[[io.BufferedWriter], None]) -> None:
+    """Write `path` through a temporary file in its directory, renamed over it once complete and synced."""
+    descriptor, temporary = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".partial", dir=path.parent)
+    try:
+        with os.fdopen(descriptor, "wb") as stream:
+            write(stream)
+            stream.flush()
+            os.fsync(stream.fileno())
+        os.replace(temporary, path)
+    except BaseException:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(temporary)
+        raise
+
+
+_RECORD_FIELDS = ("run", "seed", "wind_speed_offset_mps", "wind_from_offset_deg", "dead_moisture_offset")
+
+
+class Checkpoint:
+    """The finished batches of one ensemble, one .npz file each, beside its manifest."""
+
+    def __init__(self, directory: Path, expected: dict[str, object]) -> None:
+        self.directory = directory
+        path = directory / MANIFEST_FILE
+        if path.is_file():
+            stored = json.loads(path.read_text())
+            differing = [key for key in expected if stored.get(key) != expected[key]]
+            if differing:
+                shown = ", ".join(f"{key} {stored.get(key)!r} (now {expected[key]!r})" if key != "scenario_toml"
+                                  else "the scenario" for key in differing)  # fmt: skip
+                raise EnsembleError(f"{directory} holds the unfinished batches of an ensemble with other "
+                                    f"arguments: {shown}; give the same arguments to resume it, or remove "
+                                    f"{directory} to start afresh")  # fmt: skip
+            return
+        directory.mkdir(parents=True, exist_ok=True)
+        _write_atomically(path, lambda stream: stream.write(json.dumps(expected, indent=2).encode()))
+
+    def _path(self, batch: int) -> Path:
+        return self.directory / f"batch-{batch:06d}.npz"
+
+    def done(self, batch: int) -> bool:
+        return self._path(batch).is_file()
+
+    def write(self, result: BatchResult) -> None:
+        sums = result.sums
+        records = [{**{key: getattr(record.inputs, key) for key in _RECORD_FIELDS},
+                    "ignition_cells": record.inputs.ignition_cells, "burned_ha": record.burned_ha,
+                    "end_time_s": record.end_time_s} for record in result.records]  # fmt: skip
+        arrays = {"runs": np.int64(sums.runs), "burned": sums.burned, "arrival_sum": sums.arrival_sum,
+                  "arrival_min_s": sums.arrival_min_s, "arrival_max_s": sums.arrival_max_s,
+                  "histogram": sums.histogram, "records": np.array(json.dumps(records))}  # fmt: skip
+        _write_atomically(self._path(result.batch), lambda stream: np.savez_compressed(stream, **arrays))
+
+    def read(self, batch: int) -> BatchResult:
+        with np.load(self._path(batch)) as data:
+            sums = PartialSums(int(data["runs"]), data["burned"], data["arrival_sum"], data["arrival_min_s"],
+                               data["arrival_max_s"], data["histogram"])  # fmt: skip
+            rows = json.loads(str(data["records"]))
+        records = tuple(
+            RunRecord(RunInputs(**{key: row[key] for key in _RECORD_FIELDS},
+                                ignition_cells=None if row["ignition_cells"] is None else
+                                tuple(tuple(cell) for cell in row["ignition_cells"])),
+                      row["burned_ha"], row["end_time_s"])
+            for row in rows
+        )  # fmt: skip
+        return BatchResult(batch, sums, records)
+
+    def remove(self) -> None:
+        shutil.rmtree(self.directory, ignore_errors=True)
+
+
+# --- The cluster ----------------------------------------------------------------------------------------
+
+
+@contextlib.contextmanager
+def dask_client(scheduler: str | None, workers: int) -> Iterator[object]:
+    """A client of the cluster at `scheduler`, else of a LocalCluster of `workers` processes on loopback."""
+    from dask.distributed import Client, LocalCluster
+
+    if scheduler is None:
+        if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
+            raise EnsembleError(f"--workers: must be an integer >= 1, got {workers!r}")
+        # One thread per worker: a run is pure Python and numba under the GIL, so processes, not threads.
+        with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
+                          dashboard_address="127.0.0.1:0", silence_logs=logging.ERROR) as cluster:  # fmt: skip
+            with Client(cluster) as client:
+                yield client
+        return
+    try:
+        client = Client(scheduler, timeout=CONNECT_TIMEOUT_S)
+    except (OSError, TimeoutError, ValueError) as error:
+        raise EnsembleError(f"--scheduler: cannot reach a Dask scheduler at {scheduler!r} within "
+                            f"{CONNECT_TIMEOUT_S} s ({type(error).__name__}: {error})") from None  # fmt: skip
+    with client:
+        yield client
+
+
+def dashboard_address(client: object) -> str | None:
+    """The scheduler's dashboard URL, None when it serves none (bokeh not installed)."""
+    services = client.scheduler_info().get("services", {})  # type: ignore[attr-defined]
+    return client.dashboard_link if "dashboard" in services else None  # type: ignore[attr-defined]
+
+
+class Progress:
+    """A one-line progress bar over runs, on a terminal stream."""
+
+    def __init__(self, total: int, done: int, stream: TextIO | None) -> None:
+        self.total, self.done, self.stream = total, done, stream
+        self.started = time.perf_counter()
+        self.computed = 0
+        self._draw()
+
+    def advance(self, runs: int) -> None:
+        self.done += runs
+        self.computed += runs
+        self._draw()
+
+    def _draw(self) -> None:
+        if self.stream is None:
+            return
+        width = 30
+        filled = width * self.done // self.total
+        elapsed = time.perf_counter() - self.started
+        rate = f"{self.computed / elapsed:.2f} runs/s" if self.computed and elapsed > 0 else ""
+        self.stream.write(f"\rruns {self.done}/{self.total} |{'#' * filled}{'.' * (width - filled)}| {rate}  ")
+        if self.done == self.total:
+            self.stream.write("\n")
+        self.stream.flush()
+
+
+@dataclass(frozen=True)
+class EnsembleResult:
+    """An ensemble's merged sums and its run records, in run order."""
+
+    scenario: Scenario
+    plan: EnsemblePlan
+    sums: PartialSums
+    records: tuple[RunRecord, ...]
+    computed_batches: int  # by this call; the others were read from the checkpoint
+
+
+def compute_ensemble(
+    scenario: Scenario,
+    plan: EnsemblePlan,
+    checkpoint: Checkpoint,
+    *,
+    scheduler: str | None = None,
+    workers: int = 2,
+    progress_stream: TextIO | None = sys.stderr,
+    on_batch: Callable[[BatchResult, object], None] | None = None,
+) -> EnsembleResult:
+    """Compute the batches not in `checkpoint` on a Dask cluster, storing each as it completes, and merge
+    them all.  `on_batch(batch, client)` is called after each stored batch (tests use it to kill workers)."""
+    missing = [batch for batch in range(plan.batch_count) if not checkpoint.done(batch)]
+    done_runs = plan.runs - sum(len(plan.batch_runs(batch)) for batch in missing)
+    if missing:
+        from dask.distributed import as_completed
+
+        with dask_client(scheduler, workers) as client:
+            link = dashboard_address(client)
+            if link is not None and progress_stream is not None:
+                print(f"Dask dashboard: {link}", file=progress_stream, flush=True)
+            progress = Progress(plan.runs, done_runs, progress_stream)
+            # Sent once to every worker; the tasks carry only a reference to it.
+            shared = client.scatter(scenario, broadcast=True, hash=False)  # type: ignore[attr-defined]
+            futures = [client.submit(run_batch, shared, plan, batch, pure=False)  # type: ignore[attr-defined]
+                       for batch in missing]  # fmt: skip
+            for future in as_completed(futures):
+                batch = future.result()
+                checkpoint.write(batch)
+                progress.advance(len(batch.records))
+                if on_batch is not None:
+                    on_batch(batch, client)
+    elif progress_stream is not None:
+        Progress(plan.runs, plan.runs, progress_stream)
+    sums, records = merge_batches([checkpoint.read(batch) for batch in range(plan.batch_count)])
+    return EnsembleResult(scenario, plan, sums, records, len(missing))
