@@ -6,6 +6,7 @@ from __future__ import annotations
 import argparse
 import math
 import os
+import sys
 from pathlib import Path
 
 from firedevs.forest.scenario import BUILTIN_SCENARIOS
@@ -61,7 +62,7 @@ def _ensemble(args: argparse.Namespace) -> int:
     plan = EnsemblePlan(plan_check.runs, plan_check.seed, until if until is not None else scenario.until_s, args.batch)
     out_dir = args.out if args.out is not None else DEFAULT_OUT_ROOT / f"{scenario.name}-ensemble"
     workers = _default_workers() if args.workers is None else args.workers
-    result = run_ensemble(scenario, plan, out_dir, scheduler=args.scheduler, workers=workers)
+    result = run_ensemble(scenario, plan, out_dir, scheduler=args.scheduler, workers=workers, progress_stream=sys.stderr)
     if result is None:
         print(f"{out_dir} already holds this ensemble's outputs; nothing to compute")
         return 0

@@ -157,7 +157,10 @@ class Checkpoint:
     """The finished batches of one ensemble, one .npz file each, beside its manifest."""
 
     def __init__(self, directory: Path, expected: dict[str, object]) -> None:
+        """The checkpoint in `directory` (which is created with the first batch stored, so an ensemble that
+        fails before leaves nothing); raises an `EnsembleError` if it holds another ensemble's batches."""
         self.directory = directory
+        self.expected = expected
         path = directory / MANIFEST_FILE
         if path.is_file():
             stored = json.loads(path.read_text())
@@ -168,9 +171,7 @@ class Checkpoint:
                 raise EnsembleError(f"{directory} holds the unfinished batches of an ensemble with other "
                                     f"arguments: {shown}; give the same arguments to resume it, or remove "
                                     f"{directory} to start afresh")  # fmt: skip
-            return
-        directory.mkdir(parents=True, exist_ok=True)
-        _write_atomically(path, lambda stream: stream.write(json.dumps(expected, indent=2).encode()))
+        self.expected = expected
 
     def _path(self, batch: int) -> Path:
         return self.directory / f"batch-{batch:06d}.npz"
@@ -179,6 +180,11 @@ class Checkpoint:
         return self._path(batch).is_file()
 
     def write(self, result: BatchResult) -> None:
+        """Store one finished batch (atomically: a batch file is complete or absent)."""
+        if not (self.directory / MANIFEST_FILE).is_file():
+            self.directory.mkdir(parents=True, exist_ok=True)
+            manifest_text = json.dumps(self.expected, indent=2).encode()
+            _write_atomically(self.directory / MANIFEST_FILE, lambda stream: stream.write(manifest_text))
         sums = result.sums
         records = [{**{key: getattr(record.inputs, key) for key in _RECORD_FIELDS},
                     "ignition_cells": record.inputs.ignition_cells, "burned_ha": record.burned_ha,
@@ -209,14 +215,19 @@ class Checkpoint:
 # --- The cluster ----------------------------------------------------------------------------------------
 
 
+def check_workers(workers: int) -> None:
+    """Raise an `EnsembleError` unless `workers` is a number of worker processes (>= 1)."""
+    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
+        raise EnsembleError(f"--workers: must be an integer >= 1, got {workers!r}")
+
+
 @contextlib.contextmanager
 def dask_client(scheduler: str | None, workers: int) -> Iterator[object]:
     """A client of the cluster at `scheduler`, else of a LocalCluster of `workers` processes on loopback."""
     from dask.distributed import Client, LocalCluster
 
     if scheduler is None:
-        if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
-            raise EnsembleError(f"--workers: must be an integer >= 1, got {workers!r}")
+        check_workers(workers)
         # One thread per worker: a run is pure Python and numba under the GIL, so processes, not threads.
         with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
                           dashboard_address="127.0.0.1:0", silence_logs=logging.ERROR) as cluster:  # fmt: skip
@@ -283,7 +294,7 @@ def compute_ensemble(
     *,
     scheduler: str | None = None,
     workers: int = 2,
-    progress_stream: TextIO | None = sys.stderr,
+    progress_stream: TextIO | None = None,
     on_batch: Callable[[BatchResult, object], None] | None = None,
 ) -> EnsembleResult:
     """Compute the batches not in `checkpoint` on a Dask cluster, storing each as it completes, and merge

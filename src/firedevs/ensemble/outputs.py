@@ -21,6 +21,7 @@ from firedevs.ensemble.engine import (
     Checkpoint,
     EnsemblePlan,
     EnsembleResult,
+    check_workers,
     checkpoint_dir,
     compute_ensemble,
     manifest,
@@ -158,13 +159,15 @@ def run_ensemble(
     *,
     scheduler: str | None = None,
     workers: int = 2,
-    progress_stream: TextIO | None = sys.stderr,
+    progress_stream: TextIO | None = None,
     on_batch: Callable[[BatchResult, object], None] | None = None,
 ) -> EnsembleResult | None:
     """Run (or resume) the ensemble and write its outputs into `out_dir`; None when `out_dir` already held
     the finished outputs of the same ensemble (nothing to compute)."""
     out_dir = Path(out_dir)
     check_output_dir(out_dir)  # refuse now, not after the runs
+    if scheduler is None:
+        check_workers(workers)
     checkpoint_path = checkpoint_dir(out_dir)
     if not checkpoint_path.exists() and completed_output(out_dir, scenario, plan):
         return None
