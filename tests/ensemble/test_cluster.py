@@ -50,7 +50,8 @@ def _compute(tmp_path: Path, ensemble, scheduler: str | None, workers: int = 2, 
 
 def _assert_same_sums(a: PartialSums, b: PartialSums) -> None:
     assert a.runs == b.runs
-    for name in ("burned", "arrival_sum", "arrival_min_s", "arrival_max_s", "histogram"):
+    assert a.bins == b.bins
+    for name in ("burned", "arrival_sum", "arrival_min_s", "arrival_max_s", "histogram_keys", "histogram_counts"):
         left, right = getattr(a, name), getattr(b, name)
         assert left.dtype == right.dtype and left.shape == right.shape, name
         np.testing.assert_array_equal(left, right, err_msg=name)

@@ -17,9 +17,10 @@ def _arrivals(seed: int, runs: int) -> np.ndarray:
 
 
 def _reduce(runs: list[np.ndarray], edges: np.ndarray) -> PartialSums:
-    total = PartialSums.empty(runs[0].shape, edges.size - 1)
-    for arrival in runs:
-        total = total.merge(PartialSums.of_run(arrival, edges))
+    """One run at a time, merged: the other way of grouping than of_runs over all of them."""
+    total = PartialSums.of_runs(runs[:1], runs[0].shape, edges)
+    for arrival in runs[1:]:
+        total = total.merge(PartialSums.of_runs([arrival], arrival.shape, edges))
     return total
 
 
@@ -32,11 +33,11 @@ def test_any_order_and_grouping_gives_the_same_bits(seed) -> None:
     generator = np.random.default_rng(seed + 100)
     order = generator.permutation(40)
     cuts = np.sort(generator.choice(np.arange(1, 40), 5, replace=False))
-    groups = [_reduce([arrivals[k] for k in part], edges) for part in np.split(order, cuts)]
+    groups = [PartialSums.of_runs([arrivals[k] for k in part], (5, 6), edges) for part in np.split(order, cuts)]
     merged = groups[-1]
     for group in reversed(groups[:-1]):
         merged = group.merge(merged)
-    for name in ("burned", "arrival_sum", "arrival_min_s", "arrival_max_s", "histogram"):
+    for name in ("burned", "arrival_sum", "arrival_min_s", "arrival_max_s", "histogram_keys", "histogram_counts"):
         np.testing.assert_array_equal(getattr(merged, name), getattr(reference, name), err_msg=name)
     assert merged.runs == 40
 
@@ -70,6 +71,6 @@ def test_a_constant_cell_reads_its_exact_value() -> None:
 def test_arrival_beyond_the_histogram_is_refused() -> None:
     edges = arrival_bin_edges(10.0)
     assert edges[-1] > 10.0 and edges[-2] <= 10.0
-    PartialSums.of_run(np.array([[10.0]]), edges)  # at the horizon: in the last bin
+    PartialSums.of_runs([np.array([[10.0]])], (1, 1), edges)  # at the horizon: in the last bin
     with pytest.raises(EnsembleError, match="outside the histogram"):
-        PartialSums.of_run(np.array([[edges[-1]]]), edges)
+        PartialSums.of_runs([np.array([[edges[-1]]])], (1, 1), edges)

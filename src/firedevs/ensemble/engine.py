@@ -103,13 +103,15 @@ def run_one(scenario: Scenario, plan: EnsemblePlan, run: int) -> tuple[RunRecord
 
 def run_batch(scenario: Scenario, plan: EnsemblePlan, batch: int) -> BatchResult:
     """The runs of batch `batch`, reduced in run order (a Dask task; also callable without Dask)."""
-    edges = plan.edges()
-    sums = PartialSums.empty((scenario.grid.rows, scenario.grid.cols), edges.size - 1)
     records = []
-    for run in plan.batch_runs(batch):
-        record, arrival = run_one(scenario, plan, run)
-        sums = sums.merge(PartialSums.of_run(arrival, edges))
-        records.append(record)
+
+    def arrivals() -> Iterator[np.ndarray]:
+        for run in plan.batch_runs(batch):
+            record, arrival = run_one(scenario, plan, run)
+            records.append(record)
+            yield arrival
+
+    sums = PartialSums.of_runs(arrivals(), (scenario.grid.rows, scenario.grid.cols), plan.edges())
     return BatchResult(batch, sums, tuple(records))
 
 
@@ -191,13 +193,15 @@ class Checkpoint:
                     "end_time_s": record.end_time_s} for record in result.records]  # fmt: skip
         arrays = {"runs": np.int64(sums.runs), "burned": sums.burned, "arrival_sum": sums.arrival_sum,
                   "arrival_min_s": sums.arrival_min_s, "arrival_max_s": sums.arrival_max_s,
-                  "histogram": sums.histogram, "records": np.array(json.dumps(records))}  # fmt: skip
+                  "bins": np.int64(sums.bins), "histogram_keys": sums.histogram_keys,
+                  "histogram_counts": sums.histogram_counts, "records": np.array(json.dumps(records))}  # fmt: skip
         _write_atomically(self._path(result.batch), lambda stream: np.savez_compressed(stream, **arrays))
 
     def read(self, batch: int) -> BatchResult:
         with np.load(self._path(batch)) as data:
-            sums = PartialSums(int(data["runs"]), data["burned"], data["arrival_sum"], data["arrival_min_s"],
-                               data["arrival_max_s"], data["histogram"])  # fmt: skip
+            sums = PartialSums(int(data["runs"]), int(data["bins"]), data["burned"], data["arrival_sum"],
+                               data["arrival_min_s"], data["arrival_max_s"], data["histogram_keys"],
+                               data["histogram_counts"])  # fmt: skip
             rows = json.loads(str(data["records"]))
         records = tuple(
             RunRecord(RunInputs(**{key: row[key] for key in _RECORD_FIELDS},

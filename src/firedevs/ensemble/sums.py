@@ -3,12 +3,13 @@ on the number of workers nor on the batch size, bit for bit.
 
 Counts are integers; arrival times are summed as integers of `SUM_QUANTUM_S` (each run's arrival time
 rounded to 1 microsecond), and the per-cell minimum and maximum are exact; percentiles come from a fixed
-histogram of arrival times (`arrival_bin_edges`), also integer counts.
+histogram of arrival times (`arrival_bin_edges`), sparse, also of integer counts.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
 from dataclasses import dataclass
 
 import numpy as np
@@ -43,55 +44,70 @@ def arrival_bin_edges(horizon_s: float | None) -> np.ndarray:
 
 @dataclass(frozen=True)
 class PartialSums:
-    """The reduction of `runs` runs on a (rows, cols) grid; `histogram` is (bins, rows, cols).  Cells never
-    burned have min +inf and max -inf."""
+    """The reduction of `runs` runs on a (rows, cols) grid, over `bins` histogram bins.  Cells never burned
+    have min +inf and max -inf.  The histogram is sparse: `histogram_keys` (int64, sorted, unique) are
+    cell * bins + bin, for the cells in row-major order, with `histogram_counts` (uint32) runs each; so
+    it holds at most one entry per (cell, bin) that some run arrived in, not bins x cells."""
 
     runs: int
+    bins: int
     burned: np.ndarray  # uint32: runs that burned the cell
     arrival_sum: np.ndarray  # int64: sum of arrival times, in SUM_QUANTUM_S
     arrival_min_s: np.ndarray  # float64
     arrival_max_s: np.ndarray  # float64
-    histogram: np.ndarray  # uint32
+    histogram_keys: np.ndarray
+    histogram_counts: np.ndarray
 
     @classmethod
-    def empty(cls, shape: tuple[int, int], bins: int) -> PartialSums:
-        return cls(0, np.zeros(shape, np.uint32), np.zeros(shape, np.int64), np.full(shape, np.inf),
-                   np.full(shape, -np.inf), np.zeros((bins, *shape), np.uint32))  # fmt: skip
-
-    @classmethod
-    def of_run(cls, arrival_time_s: np.ndarray, edges: np.ndarray) -> PartialSums:
-        """One run's arrival times (NaN: never ignited) as partial sums."""
-        burned = ~np.isnan(arrival_time_s)
-        times = arrival_time_s[burned]
-        if times.size and (times.min() < 0.0 or times.max() >= edges[-1]):
-            raise EnsembleError(f"arrival times from {times.min():g} to {times.max():g} s fall outside the "
-                                f"histogram's [0, {edges[-1]:g}) s; give --until")  # fmt: skip
-        total = np.zeros(arrival_time_s.shape, np.int64)
-        total[burned] = np.rint(times / SUM_QUANTUM_S).astype(np.int64)
-        histogram = np.zeros((edges.size - 1, *arrival_time_s.shape), np.uint32)
-        bins = np.searchsorted(edges, times, side="right") - 1
-        rows, cols = np.nonzero(burned)
-        histogram[bins, rows, cols] = 1
-        return cls(1, burned.astype(np.uint32), total, np.where(burned, arrival_time_s, np.inf),
-                   np.where(burned, arrival_time_s, -np.inf), histogram)  # fmt: skip
+    def of_runs(cls, arrivals: Iterable[np.ndarray], shape: tuple[int, int], edges: np.ndarray) -> PartialSums:
+        """The runs' arrival times (each (rows, cols), NaN: never ignited), reduced one at a time."""
+        bins = edges.size - 1
+        runs = 0
+        burned_count = np.zeros(shape, np.uint32)
+        total = np.zeros(shape, np.int64)
+        low, high = np.full(shape, np.inf), np.full(shape, -np.inf)
+        keys = []
+        for arrival in arrivals:
+            if arrival.shape != shape:
+                raise EnsembleError(f"a run's arrival times have shape {arrival.shape}, not the grid's {shape}")
+            burned = ~np.isnan(arrival)
+            times = arrival[burned]
+            if times.size and (times.min() < 0.0 or times.max() >= edges[-1]):
+                raise EnsembleError(f"arrival times from {times.min():g} to {times.max():g} s fall outside the "
+                                    f"histogram's [0, {edges[-1]:g}) s; give --until")  # fmt: skip
+            runs += 1
+            burned_count += burned
+            total[burned] += np.rint(times / SUM_QUANTUM_S).astype(np.int64)
+            np.minimum(low, arrival, out=low, where=burned)
+            np.maximum(high, arrival, out=high, where=burned)
+            cells = np.flatnonzero(burned)
+            keys.append(cells * bins + (np.searchsorted(edges, times, side="right") - 1))
+        all_keys = np.concatenate(keys) if keys else np.zeros(0, np.int64)
+        unique, counts = np.unique(all_keys, return_counts=True)
+        return cls(runs, bins, burned_count, total, low, high, unique.astype(np.int64), counts.astype(np.uint32))
 
     def merge(self, other: PartialSums) -> PartialSums:
         """The partial sums of both sets of runs (exact: integer sums, min and max)."""
-        if self.histogram.shape != other.histogram.shape:
-            raise EnsembleError(f"partial sums of shapes {self.histogram.shape} and {other.histogram.shape} "
-                                "do not merge")  # fmt: skip
+        if (self.bins, self.burned.shape) != (other.bins, other.burned.shape):
+            raise EnsembleError(f"partial sums of {self.bins} and {other.bins} bins on grids {self.burned.shape} "
+                                f"and {other.burned.shape} do not merge")  # fmt: skip
         if self.runs + other.runs > _UINT32_MAX:
             raise EnsembleError(f"at most {_UINT32_MAX} runs can be counted")
         if np.any(self.arrival_sum > _INT64_MAX - other.arrival_sum):
             raise EnsembleError("the sum of arrival times overflows 64-bit integers of microseconds; use fewer runs "
                                 "or a shorter --until")  # fmt: skip
+        keys, inverse = np.unique(np.concatenate((self.histogram_keys, other.histogram_keys)), return_inverse=True)
+        counts = np.zeros(keys.size, np.uint32)
+        np.add.at(counts, inverse, np.concatenate((self.histogram_counts, other.histogram_counts)))
         return PartialSums(
             self.runs + other.runs,
+            self.bins,
             self.burned + other.burned,
             self.arrival_sum + other.arrival_sum,
             np.minimum(self.arrival_min_s, other.arrival_min_s),
             np.maximum(self.arrival_max_s, other.arrival_max_s),
-            self.histogram + other.histogram,
+            keys.astype(np.int64),
+            counts,
         )
 
     def burn_probability(self) -> np.ndarray:
@@ -110,10 +126,20 @@ class PartialSums:
         to the cell's exact min and max; NaN where no run burned it."""
         if not 0.0 < fraction <= 1.0:
             raise EnsembleError(f"percentile fraction: must be in (0, 1], got {fraction:g}")
+        if edges.size - 1 != self.bins:
+            raise EnsembleError(f"{edges.size - 1} bins given for partial sums of {self.bins}")
+        cells, bins = np.divmod(self.histogram_keys, self.bins)
+        # The keys are sorted by cell, then bin: counts accumulate along each cell's bins in time order.
+        cumulative = np.cumsum(self.histogram_counts, dtype=np.int64)
+        starts = np.flatnonzero(np.concatenate(([True], cells[1:] != cells[:-1])))
+        before = np.repeat(cumulative[starts] - self.histogram_counts[starts], np.diff(np.append(starts, cells.size)))
         # Nearest rank: the smallest value with at least ceil(fraction * n) of the n values at or below it.
-        rank = np.maximum(1, np.ceil(fraction * self.burned.astype(np.float64))).astype(np.int64)
-        cumulative = np.cumsum(self.histogram, axis=0, dtype=np.int64)
-        bins = np.argmax(cumulative >= rank[None, :, :], axis=0)
+        flat_burned = self.burned.ravel().astype(np.float64)
+        rank = np.maximum(1, np.ceil(fraction * flat_burned)).astype(np.int64)
+        reached = np.flatnonzero(cumulative - before >= rank[cells])
+        first_cells, first = np.unique(cells[reached], return_index=True)
         middles = np.concatenate(([0.5], np.sqrt(edges[1:-1] * edges[2:])))
-        value = np.clip(middles[bins], self.arrival_min_s, self.arrival_max_s)
-        return np.where(self.burned > 0, value, np.nan)
+        value = np.full(self.burned.size, np.nan)
+        value[first_cells] = middles[bins[reached[first]]]
+        value = value.reshape(self.burned.shape)
+        return np.where(self.burned > 0, np.clip(value, self.arrival_min_s, self.arrival_max_s), np.nan)
