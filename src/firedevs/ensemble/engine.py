@@ -195,7 +195,7 @@ class Checkpoint:
                   "arrival_min_s": sums.arrival_min_s, "arrival_max_s": sums.arrival_max_s,
                   "bins": np.int64(sums.bins), "histogram_keys": sums.histogram_keys,
                   "histogram_counts": sums.histogram_counts, "records": np.array(json.dumps(records))}  # fmt: skip
-        _write_atomically(self._path(result.batch), lambda stream: np.savez_compressed(stream, **arrays))
+        _write_atomically(self._path(result.batch), lambda stream: np.savez(stream, **arrays))
 
     def read(self, batch: int) -> BatchResult:
         with np.load(self._path(batch)) as data:
