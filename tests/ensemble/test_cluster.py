@@ -165,3 +165,26 @@ def test_a_resumed_ensemble_equals_an_uninterrupted_one_bit_for_bit(tmp_path, cl
             assert value[1:] == second[name][1:]
     # Run again once finished: nothing left to compute.
     assert run_ensemble(SMALL, ensemble, stopped, scheduler=cluster.scheduler_address, progress_stream=None) is None
+
+
+def test_a_killed_scheduler_keeps_the_finished_batches_for_a_resume(tmp_path, cluster, oracle) -> None:
+    local = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
+                         dashboard_address="127.0.0.1:0")  # fmt: skip
+    ensemble = plan(batch_size=2)
+    out_dir = tmp_path / "out"
+
+    def kill_the_scheduler(batch: BatchResult, client) -> None:
+        local.close()
+
+    try:
+        with pytest.raises(EnsembleError, match="the Dask cluster failed .* run the same command again to resume"):
+            run_ensemble(SMALL, ensemble, out_dir, scheduler=local.scheduler_address, progress_stream=None,
+                         on_batch=kill_the_scheduler)  # fmt: skip
+    finally:
+        local.close()
+    kept = len(list(checkpoint_dir(out_dir).glob("batch-*.npz")))
+    assert 1 <= kept < ensemble.batch_count and not out_dir.exists()
+    resumed = run_ensemble(SMALL, ensemble, out_dir, scheduler=cluster.scheduler_address, progress_stream=None)
+    assert resumed.computed_batches == ensemble.batch_count - kept
+    assert resumed.records == tuple(oracle[0])
+    _assert_same_sums(resumed.sums, run_batch(SMALL, plan(batch_size=20), 0).sums)

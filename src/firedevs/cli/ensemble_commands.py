@@ -14,6 +14,8 @@ from firedevs.forest.scenario import BUILTIN_SCENARIOS
 DEFAULT_OUT_ROOT = Path("firedevs-out")
 DEFAULT_SEED = 0
 DEFAULT_BATCH = 4
+# The shell's status for a process stopped by SIGINT (128 + 2).
+_INTERRUPTED_EXIT = 130
 
 
 def _default_workers() -> int:
@@ -48,7 +50,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def _ensemble(args: argparse.Namespace) -> int:
-    from firedevs.ensemble import EnsembleError, EnsemblePlan, run_ensemble
+    from firedevs.ensemble import EnsembleError, EnsemblePlan, checkpoint_dir, run_ensemble
     from firedevs.forest.scenario import load_scenario
 
     if args.scheduler is not None and args.workers is not None:
@@ -62,7 +64,13 @@ def _ensemble(args: argparse.Namespace) -> int:
     plan = EnsemblePlan(plan_check.runs, plan_check.seed, until if until is not None else scenario.until_s, args.batch)
     out_dir = args.out if args.out is not None else DEFAULT_OUT_ROOT / f"{scenario.name}-ensemble"
     workers = _default_workers() if args.workers is None else args.workers
-    result = run_ensemble(scenario, plan, out_dir, scheduler=args.scheduler, workers=workers, progress_stream=sys.stderr)
+    try:
+        result = run_ensemble(scenario, plan, out_dir, scheduler=args.scheduler, workers=workers,
+                              progress_stream=sys.stderr)  # fmt: skip
+    except KeyboardInterrupt:
+        print(f"\ninterrupted: the finished batches are kept in {checkpoint_dir(out_dir)}; run the same command "
+              "again to resume", file=sys.stderr)  # fmt: skip
+        return _INTERRUPTED_EXIT
     if result is None:
         print(f"{out_dir} already holds this ensemble's outputs; nothing to compute")
         return 0

@@ -16,10 +16,10 @@ import logging
 import math
 import os
 import shutil
-import sys
 import tempfile
 import time
 from collections.abc import Callable, Iterator, Sequence
+from concurrent.futures import CancelledError
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import TextIO
@@ -307,6 +307,7 @@ def compute_ensemble(
     done_runs = plan.runs - sum(len(plan.batch_runs(batch)) for batch in missing)
     if missing:
         from dask.distributed import as_completed
+        from distributed import KilledWorker
 
         with dask_client(scheduler, workers) as client:
             link = dashboard_address(client)
@@ -317,12 +318,20 @@ def compute_ensemble(
             shared = client.scatter(scenario, broadcast=True, hash=False)  # type: ignore[attr-defined]
             futures = [client.submit(run_batch, shared, plan, batch, pure=False)  # type: ignore[attr-defined]
                        for batch in missing]  # fmt: skip
-            for future in as_completed(futures):
-                batch = future.result()
-                checkpoint.write(batch)
-                progress.advance(len(batch.records))
-                if on_batch is not None:
-                    on_batch(batch, client)
+            try:
+                for future in as_completed(futures):
+                    batch = future.result()
+                    checkpoint.write(batch)
+                    progress.advance(len(batch.records))
+                    if on_batch is not None:
+                        on_batch(batch, client)
+            except (OSError, KilledWorker, CancelledError, TimeoutError) as error:
+                # The cluster failed, not the runs: what is stored stays, and the same command resumes.
+                kept = sum(checkpoint.done(batch) for batch in range(plan.batch_count))
+                reason = " ".join(str(error).split())
+                raise EnsembleError(f"the Dask cluster failed ({type(error).__name__}: {reason}); {kept} of "
+                                    f"{plan.batch_count} batches are kept in {checkpoint.directory}: run the "
+                                    "same command again to resume") from error  # fmt: skip
     elif progress_stream is not None:
         Progress(plan.runs, plan.runs, progress_stream)
     sums, records = merge_batches([checkpoint.read(batch) for batch in range(plan.batch_count)])

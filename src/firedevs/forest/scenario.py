@@ -33,7 +33,6 @@ from firedevs.fire import (
     WindLimit,
     get_fuel_model,
 )
-from firedevs.fire.moisture import MAX_MOISTURE
 from firedevs.gis import NO_FUEL, GeoReference, Landscape, LandscapeSource, SlopeUnits, read_landscape, read_raster
 
 
