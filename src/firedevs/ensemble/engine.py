@@ -28,7 +28,7 @@ import numpy as np
 
 from firedevs import __version__
 from firedevs.ensemble.draws import RunInputs, draw_inputs, member_scenario
-from firedevs.ensemble.sums import EnsembleError, PartialSums, arrival_bin_edges
+from firedevs.ensemble.sums import EnsembleError, PartialSums, arrival_bin_edges, merge_all
 from firedevs.forest.scenario import Form, Scenario, scenario_to_toml
 
 #: How long (s) a client waits for a scheduler before it gives up: an unreachable address fails fast.
@@ -118,10 +118,7 @@ def run_batch(scenario: Scenario, plan: EnsemblePlan, batch: int) -> BatchResult
 def merge_batches(batches: Sequence[BatchResult]) -> tuple[PartialSums, tuple[RunRecord, ...]]:
     """All batches merged (in batch order; the sums are exact in any order) and all records in run order."""
     ordered = sorted(batches, key=lambda batch: batch.batch)
-    total = ordered[0].sums
-    for batch in ordered[1:]:
-        total = total.merge(batch.sums)
-    return total, tuple(record for batch in ordered for record in batch.records)
+    return merge_all([batch.sums for batch in ordered]), tuple(record for batch in ordered for record in batch.records)
 
 
 # --- The checkpoint -------------------------------------------------------------------------------------

@@ -9,7 +9,7 @@ histogram of arrival times (`arrival_bin_edges`), sparse, also of integer counts
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -88,27 +88,7 @@ class PartialSums:
 
     def merge(self, other: PartialSums) -> PartialSums:
         """The partial sums of both sets of runs (exact: integer sums, min and max)."""
-        if (self.bins, self.burned.shape) != (other.bins, other.burned.shape):
-            raise EnsembleError(f"partial sums of {self.bins} and {other.bins} bins on grids {self.burned.shape} "
-                                f"and {other.burned.shape} do not merge")  # fmt: skip
-        if self.runs + other.runs > _UINT32_MAX:
-            raise EnsembleError(f"at most {_UINT32_MAX} runs can be counted")
-        if np.any(self.arrival_sum > _INT64_MAX - other.arrival_sum):
-            raise EnsembleError("the sum of arrival times overflows 64-bit integers of microseconds; use fewer runs "
-                                "or a shorter --until")  # fmt: skip
-        keys, inverse = np.unique(np.concatenate((self.histogram_keys, other.histogram_keys)), return_inverse=True)
-        counts = np.zeros(keys.size, np.uint32)
-        np.add.at(counts, inverse, np.concatenate((self.histogram_counts, other.histogram_counts)))
-        return PartialSums(
-            self.runs + other.runs,
-            self.bins,
-            self.burned + other.burned,
-            self.arrival_sum + other.arrival_sum,
-            np.minimum(self.arrival_min_s, other.arrival_min_s),
-            np.maximum(self.arrival_max_s, other.arrival_max_s),
-            keys.astype(np.int64),
-            counts,
-        )
+        return merge_all([self, other])
 
     def burn_probability(self) -> np.ndarray:
         """Fraction of the runs that burned each cell (float64)."""
@@ -143,3 +123,33 @@ class PartialSums:
         value[first_cells] = middles[bins[reached[first]]]
         value = value.reshape(self.burned.shape)
         return np.where(self.burned > 0, np.clip(value, self.arrival_min_s, self.arrival_max_s), np.nan)
+
+
+def merge_all(parts: Sequence[PartialSums]) -> PartialSums:
+    """The partial sums of all the parts' runs, at once (exact: integer sums, min and max, in any order)."""
+    if not parts:
+        raise EnsembleError("no partial sums to merge")
+    first = parts[0]
+    for part in parts[1:]:
+        if (part.bins, part.burned.shape) != (first.bins, first.burned.shape):
+            raise EnsembleError(f"partial sums of {first.bins} and {part.bins} bins on grids {first.burned.shape} "
+                                f"and {part.burned.shape} do not merge")  # fmt: skip
+    runs = sum(part.runs for part in parts)
+    if runs > _UINT32_MAX:
+        raise EnsembleError(f"at most {_UINT32_MAX} runs can be counted")
+    burned = first.burned.copy()
+    total = first.arrival_sum.copy()
+    low, high = first.arrival_min_s.copy(), first.arrival_max_s.copy()
+    for part in parts[1:]:
+        if np.any(total > _INT64_MAX - part.arrival_sum):
+            raise EnsembleError("the sum of arrival times overflows 64-bit integers of microseconds; use fewer "
+                                "runs or a shorter --until")  # fmt: skip
+        burned += part.burned
+        total += part.arrival_sum
+        np.minimum(low, part.arrival_min_s, out=low)
+        np.maximum(high, part.arrival_max_s, out=high)
+    keys, inverse = np.unique(np.concatenate([part.histogram_keys for part in parts]), return_inverse=True)
+    # Float weights are exact here: every count is below 2^32, far under float64's 2^53 of integers.
+    counts = np.bincount(inverse, weights=np.concatenate([part.histogram_counts for part in parts]),
+                         minlength=keys.size)  # fmt: skip
+    return PartialSums(runs, first.bins, burned, total, low, high, keys.astype(np.int64), counts.astype(np.uint32))
