@@ -13,7 +13,7 @@ from firedevs.forest.scenario import BUILTIN_SCENARIOS
 
 DEFAULT_OUT_ROOT = Path("firedevs-out")
 DEFAULT_SEED = 0
-DEFAULT_BATCH = 4
+DEFAULT_BATCH = 8
 # The shell's status for a process stopped by SIGINT (128 + 2).
 _INTERRUPTED_EXIT = 130
 
