@@ -10,6 +10,7 @@ at once (forest.outputs.write_directory) and the checkpoint removed.
 from __future__ import annotations
 
 import contextlib
+import importlib.util
 import io
 import json
 import logging
@@ -244,10 +245,14 @@ def dask_client(scheduler: str | None, workers: int) -> Iterator[object]:
         yield client
 
 
-def dashboard_address(client: object) -> str | None:
-    """The scheduler's dashboard URL, None when it serves none (bokeh not installed)."""
+def dashboard_address(client: object, *, local: bool) -> str | None:
+    """The scheduler's dashboard URL, None when it serves none.  The scheduler serves its HTTP pages
+    without bokeh too, but the dashboard's plots need it: a local scheduler (this process's Python) has
+    a dashboard only where bokeh is installed; a remote one is taken at its word."""
     services = client.scheduler_info().get("services", {})  # type: ignore[attr-defined]
-    return client.dashboard_link if "dashboard" in services else None  # type: ignore[attr-defined]
+    if "dashboard" not in services or local and importlib.util.find_spec("bokeh") is None:
+        return None
+    return client.dashboard_link  # type: ignore[attr-defined,no-any-return]
 
 
 class Progress:
@@ -307,7 +312,7 @@ def compute_ensemble(
         from distributed import KilledWorker
 
         with dask_client(scheduler, workers) as client:
-            link = dashboard_address(client)
+            link = dashboard_address(client, local=scheduler is None)
             if link is not None and progress_stream is not None:
                 print(f"Dask dashboard: {link}", file=progress_stream, flush=True)
             progress = Progress(plan.runs, done_runs, progress_stream)
