@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from firedevs.errors import InvalidInputError
-from firedevs.gis import GeoReference, LandscapeSource, SlopeUnits
+from firedevs.gis import GeoReference, Landscape, LandscapeSource, SlopeUnits
 
 GEOREF = GeoReference((30.0, 0.0, 651000.0, 0.0, -30.0, 4511700.0), None)
 
@@ -58,3 +58,11 @@ def test_complete_geotiff_source() -> None:
     source = LandscapeSource(fuel=Path("/f.tif"), slope=Path("/s.tif"), aspect=Path("/a.tif"),
                              slope_units=SlopeUnits.DEGREES)  # fmt: skip
     assert source.elevation is None and source.lcp is None
+
+
+def test_a_window_outside_the_landscape_is_refused() -> None:
+    land = Landscape.uniform(4, 5, 30.0, 1, 0.0, 0.0)
+    assert land.window(1, 2, 3, 3).fuel.shape == (3, 3)
+    for window in ((0, 0, 5, 1), (0, 3, 1, 3), (-1, 0, 1, 1), (0, 0, 0, 1)):
+        with pytest.raises(InvalidInputError, match="landscape window"):
+            land.window(*window)

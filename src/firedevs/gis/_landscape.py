@@ -146,6 +146,29 @@ class Landscape:
         slope = np.asarray(self.slope[index], dtype=np.float64)
         return slope if self.slope_units is SlopeUnits.DEGREES else units.slope_percent_to_degrees(slope)
 
+    def window(self, row: int, col: int, rows: int, cols: int) -> Landscape:
+        """The `rows` x `cols` cells from (row, col), the north-west corner, as views of these layers (no copy),
+        georeferenced where they lie on the map. A window built from files has no `source` (it is not the files)."""
+        if not (0 <= row and 0 <= col and rows >= 1 and cols >= 1 and row + rows <= self.rows and col + cols <= self.cols):
+            raise InvalidInputError(
+                f"landscape window: rows {row}..{row + rows - 1}, cols {col}..{col + cols - 1} are not inside the "
+                f"landscape's {self.rows} x {self.cols} cells"
+            )
+        index = np.s_[row : row + rows, col : col + cols]
+        georef = self.georef
+        if georef is not None:
+            a, b, c, d, e, f = georef.transform  # north-up: b = d = 0
+            georef = GeoReference((a, b, c + col * a, d, e, f + row * e), georef.crs_wkt)
+        return Landscape(
+            fuel=self.fuel[index],
+            slope=self.slope[index],
+            aspect_deg=self.aspect_deg[index],
+            slope_units=self.slope_units,
+            cell_size_m=self.cell_size_m,
+            elevation_m=None if self.elevation_m is None else self.elevation_m[index],
+            georef=georef,
+        )
+
     @classmethod
     def uniform(
         cls, rows: int, cols: int, cell_size_m: float, fuel_code: int, slope_deg: float, aspect_deg: float
