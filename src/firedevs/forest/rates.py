@@ -185,7 +185,8 @@ def landscape_rates(scenario: Scenario) -> LandscapeRates:
     lw = np.ones((len(weather), count))
     if count:
         for k, entry in enumerate(weather):
-            fire = surface_fire_grid(fuel_code, scenario.moisture, entry.wind_speed_mps, entry.wind_from_deg,
+            moisture = scenario.moisture if entry.moisture is None else entry.moisture  # the entry's own, if any
+            fire = surface_fire_grid(fuel_code, moisture, entry.wind_speed_mps, entry.wind_from_deg,
                                      slope_deg, aspect_deg, options)  # fmt: skip
             rates[k] = fire.neighbour_rates()
             ros[k], direction[k], lw[k] = fire.ros_max_mps, fire.direction_deg, fire.length_to_breadth

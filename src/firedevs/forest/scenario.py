@@ -16,7 +16,7 @@ import os
 import re
 import tomllib
 from collections.abc import Mapping
-from dataclasses import dataclass, field, fields, replace
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from types import MappingProxyType
 from typing import Any, NoReturn
@@ -63,11 +63,13 @@ class Terrain:
 @dataclass(frozen=True)
 class WeatherEntry:
     """Wind from `time_s` on, at the scenario's `wind_height`: speed in m/s, the direction it blows FROM
-    in degrees from north."""
+    in degrees from north; `moisture`, when given, the fuel moistures burnt from `time_s` on in place of
+    the scenario's (a FARSITE project's conditioned dead moistures), else the scenario's `moisture`."""
 
     time_s: float
     wind_speed_mps: float
     wind_from_deg: float
+    moisture: FuelMoisture | None = None
 
 
 @dataclass(frozen=True)
@@ -371,13 +373,13 @@ def _reason(error: FireInputError) -> str:
     return str(error).removeprefix(f"{error.argument}: ")
 
 
-def _moisture(moisture: object) -> FuelMoisture:
+def _moisture(moisture: object, where: str = "[moisture]") -> FuelMoisture:
     if not isinstance(moisture, FuelMoisture):
-        _fail("[moisture]", f"must be a FuelMoisture, got {_describe(moisture)}")
+        _fail(where, f"must be a FuelMoisture, got {_describe(moisture)}")
     for key in _MOISTURE_KEYS:
         # FuelMoisture also takes rasters; a scenario's landscape is uniform (rasters come with the GIS layer).
         if not isinstance(getattr(moisture, key), float):
-            _fail(f"[moisture] {key}", f"must be one number, got {_describe(getattr(moisture, key))}")
+            _fail(f"{where} {key}", f"must be one number, got {_describe(getattr(moisture, key))}")
     return moisture
 
 
@@ -415,6 +417,7 @@ def _weather(entries: object) -> tuple[WeatherEntry, ...]:
             time_s=time,
             wind_speed_mps=_real(f"{where}: wind_speed_mps", entry.wind_speed_mps, low=0.0, below=_MAX_WIND_MPS),
             wind_from_deg=_angle(f"{where}: wind_from_deg", entry.wind_from_deg),
+            moisture=None if entry.moisture is None else _moisture(entry.moisture, f"{where}: moisture"),
         ))  # fmt: skip
     if not stream:
         _fail("[[weather]]", "at least one weather entry is required, at time 0")
@@ -620,13 +623,16 @@ _LANDSCAPE_KEYS = {
     "geotiff": (("fuel", "slope", "slope_units", "aspect"), ("elevation",)),
 }
 _ARRAY_KEYS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
-    "weather": (tuple(f.name for f in fields(WeatherEntry)), ()),
+    "weather": (("time_s", "wind_speed_mps", "wind_from_deg"), ("moisture",)),
+    "barrier": (("path",), ()),
     "ignition": (("time_s",), ("row", "col", "x", "y")),
 }
 # Tables that a [landscape] replaces.
 _UNIFORM_LANDSCAPE = ("grid", "fuel", "terrain")
 _REQUIRED_TOP = ("name", "moisture", "weather", "ignition")
-_OPTIONAL_TOP = ("nonflammable", "run", "spread", "landscape", "ensemble", *_UNIFORM_LANDSCAPE)
+_OPTIONAL_TOP = ("nonflammable", "run", "spread", "landscape", "ensemble", "barrier", *_UNIFORM_LANDSCAPE)
+#: The [moisture] key naming a dead fuel moisture model (`firedevs.fire.DeadMoistureModel`'s values).
+MOISTURE_MODEL_KEY = "model"
 
 
 def _check_keys(where: str, table: Mapping[str, Any], required: tuple[str, ...], optional: tuple[str, ...]) -> None:
@@ -659,13 +665,35 @@ def _array_of_tables(document: Mapping[str, Any], key: str) -> list[Mapping[str,
     return entries
 
 
-def _moisture_from(table: Mapping[str, Any]) -> FuelMoisture:
+def _moisture_from(table: Mapping[str, Any], where: str = "[moisture]") -> FuelMoisture:
     # FuelMoisture would read the string "0.03" or the boolean true as a number; a file must not.
-    values = {key: _real(f"[moisture] {key}", table[key]) for key in _MOISTURE_KEYS}
+    values = {key: _real(f"{where} {key}", table[key]) for key in _MOISTURE_KEYS}
     try:
         return FuelMoisture(**values)
     except FireInputError as error:
-        _fail(f"[moisture] {error.argument}", _reason(error))
+        _fail(f"{where} {error.argument}", _reason(error))
+
+
+def _moisture_table(document: Mapping[str, Any]) -> FuelMoisture:
+    """[moisture]: the five moistures, and optionally `model = "none"` (a conditioning model such as
+    "farsite-nelson-2000" needs a weather stream with air temperature and humidity: a [farsite] project)."""
+    table = document.get("moisture")
+    if isinstance(table, dict) and MOISTURE_MODEL_KEY in table:
+        _choice(f"[moisture] {MOISTURE_MODEL_KEY}", table[MOISTURE_MODEL_KEY], ("none",))
+        table = {key: value for key, value in table.items() if key != MOISTURE_MODEL_KEY}
+        document = {**document, "moisture": table}
+    return _moisture_from(_table(document, "moisture"))
+
+
+def _weather_from(number: int, entry: Mapping[str, Any]) -> WeatherEntry:
+    moisture = entry.get("moisture")
+    if moisture is not None:
+        where = f"[[weather]] {number}: moisture"
+        if not isinstance(moisture, dict):
+            _fail(where, f"must be a table {{ {', '.join(_MOISTURE_KEYS)} }}, got {_describe(moisture)}")
+        _check_keys(where, moisture, _MOISTURE_KEYS, ())
+        moisture = _moisture_from(moisture, where)
+    return WeatherEntry(entry["time_s"], entry["wind_speed_mps"], entry["wind_from_deg"], moisture)
 
 
 def _option(spread: Mapping[str, Any], key: str, kind: type[enum.Enum], default: enum.Enum) -> enum.Enum:
@@ -775,12 +803,16 @@ def _ensemble_from(document: Mapping[str, Any], base_dir: Path) -> EnsembleInput
 def scenario_from_dict(document: Mapping[str, Any], base_dir: str | os.PathLike[str] | None = None) -> Scenario:
     """A scenario from a parsed TOML document (a dict as tomllib returns it); a [landscape]'s relative
     paths are taken from `base_dir` (default: the working directory)."""
+    base = Path.cwd() if base_dir is None else Path(base_dir)
+    if "farsite" in document:
+        from firedevs.forest.farsite_project import scenario_from_farsite_document  # it builds on this module
+
+        return scenario_from_farsite_document(document, base)
     _check_keys("scenario", document, _REQUIRED_TOP, _OPTIONAL_TOP)
     # The small tables first: a typo in them is reported before a large landscape is read.
     run = _table(document, "run")
     spread = _table(document, "spread")
-    moisture = _moisture_from(_table(document, "moisture"))
-    base = Path.cwd() if base_dir is None else Path(base_dir)
+    moisture = _moisture_table(document)
     landscape = None
     if "landscape" in document:
         landscape = _landscape_from(document, base)
@@ -795,7 +827,16 @@ def scenario_from_dict(document: Mapping[str, Any], base_dir: str | os.PathLike[
     report_times = run.get("report_times_s", [])
     if not isinstance(report_times, list):
         _fail("[run] report_times_s", f"must be an array of times in seconds, got {_describe(report_times)}")
-    weather = [WeatherEntry(**entry) for entry in _array_of_tables(document, "weather")]
+    weather = [_weather_from(number, entry)
+               for number, entry in enumerate(_array_of_tables(document, "weather"), start=1)]  # fmt: skip
+    if "barrier" in document:
+        from firedevs.forest.farsite_project import barrier_cells  # it builds on this module
+
+        if landscape is None or landscape.georef is None:
+            _fail("[[barrier]]", "barriers are vector files in map coordinates and need a [landscape] on the map")
+        paths = [_path(f"[[barrier]] {number}: path", entry["path"], base)
+                 for number, entry in enumerate(_array_of_tables(document, "barrier"), start=1)]  # fmt: skip
+        cells = [*cells, *barrier_cells(paths, landscape)]
     uniform = {}
     if landscape is None:
         uniform = {"grid": Grid(**_table(document, "grid")), "fuel_model": _table(document, "fuel")["model"],
@@ -830,6 +871,15 @@ def load_scenario(source: str | os.PathLike[str]) -> Scenario:
     if isinstance(source, str) and source in BUILTIN_SCENARIOS:
         return BUILTIN_SCENARIOS[source]
     path = Path(source)
+    document = read_scenario_document(path)
+    try:
+        return scenario_from_dict(document, path.parent)
+    except (ScenarioError, DataFileError) as error:
+        raise type(error)(f"{path}: {error}") from None
+
+
+def read_scenario_document(path: Path) -> dict[str, Any]:
+    """The parsed TOML of a scenario file; `ScenarioError` for a missing, unreadable or invalid one."""
     builtins = ", ".join(BUILTIN_SCENARIOS)
     if not path.exists():
         raise ScenarioError(f"no scenario file {str(path)!r} and no built-in scenario of that name "
@@ -842,13 +892,9 @@ def load_scenario(source: str | os.PathLike[str]) -> Scenario:
     except UnicodeDecodeError as error:
         raise ScenarioError(f"scenario file {str(path)!r} is not UTF-8 text: {error}") from None
     try:
-        document = tomllib.loads(text)
+        return tomllib.loads(text)
     except tomllib.TOMLDecodeError as error:
         raise ScenarioError(f"scenario file {str(path)!r} is not valid TOML: {error}") from None
-    try:
-        return scenario_from_dict(document, path.parent)
-    except (ScenarioError, DataFileError) as error:
-        raise type(error)(f"{path}: {error}") from None
 
 
 def _toml_float(value: float) -> str:
@@ -914,6 +960,9 @@ def scenario_to_toml(scenario: Scenario, *, relative_to: str | os.PathLike[str] 
         lines += ["", "[[weather]]", f"time_s = {_toml_float(entry.time_s)}",
                   f"wind_speed_mps = {_toml_float(entry.wind_speed_mps)}",
                   f"wind_from_deg = {_toml_float(entry.wind_from_deg)}"]  # fmt: skip
+        if entry.moisture is not None:
+            lines.append("moisture = { " + ", ".join(f"{key} = {_toml_float(getattr(entry.moisture, key))}"
+                                                     for key in _MOISTURE_KEYS) + " }")  # fmt: skip
     for ignition in scenario.ignitions:
         lines += ["", "[[ignition]]", f"row = {ignition.row}", f"col = {ignition.col}",
                   f"time_s = {_toml_float(ignition.time_s)}"]  # fmt: skip
