@@ -38,8 +38,12 @@ RUNS = (
 
 
 def shared_data() -> Path:
-    """The shared reference data: $FIREDEVS_SHARED_DATA, else ``<repo>/../shared/data``."""
-    return Path(os.environ.get("FIREDEVS_SHARED_DATA", ROOT.parent / "shared" / "data"))
+    """The shared reference data: $FIREDEVS_SHARED_DATA, else the first ``shared/data`` beside the repository
+    or one of its ancestors (a worktree sits one level deeper than the main checkout)."""
+    if "FIREDEVS_SHARED_DATA" in os.environ:
+        return Path(os.environ["FIREDEVS_SHARED_DATA"])
+    candidates = [parent / "shared" / "data" for parent in ROOT.parents]
+    return next((c for c in candidates if c.is_dir()), candidates[0])
 
 
 @dataclass(frozen=True)

@@ -13,8 +13,12 @@ from pathlib import Path
 
 import numpy as np
 
+from firedevs.cli._progress import progress_bar
+from firedevs.errors import InvalidInputError
+from firedevs.fire import DeadMoistureModel
+from firedevs.forest.farsite_project import farsite_scenario, load_scenario_with_warnings
 from firedevs.forest.outputs import check_output_dir, describe_output, format_table, write_outputs
-from firedevs.forest.scenario import BUILTIN_SCENARIOS, Form, load_scenario, scenario_to_toml
+from firedevs.forest.scenario import BUILTIN_SCENARIOS, Form, Scenario, load_scenario, scenario_to_toml
 from firedevs.forest.worker import FormRun, run_worker
 
 DEFAULT_SCENARIO = "paper-260"
@@ -48,7 +52,20 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "A scenario that cannot be read (its TOML or its landscape's rasters) exits with status 2 and writes "
         "nothing.",
     )
-    run.add_argument("scenario", nargs="?", default=DEFAULT_SCENARIO, help=scenario_help)
+    run.add_argument("scenario", nargs="?", help=scenario_help.replace("%(default)s", DEFAULT_SCENARIO))
+    farsite = run.add_argument_group(
+        "FARSITE project", "run a FARSITE project as it stands instead of a scenario: its inputs file, landscape and "
+        "ignition (and barriers); what firedevs does not model is named in warnings on stderr")
+    farsite.add_argument("--farsite", type=Path, metavar="FILE.input", help="FARSITE inputs file")
+    farsite.add_argument("--lcp", type=Path, metavar="FILE.lcp", help="the project's landscape")
+    farsite.add_argument("--ignition", type=Path, metavar="FILE.shp",
+                         help="ignition vector file (default: the inputs file's FARSITE_IGNITION_FILE)")
+    farsite.add_argument("--barrier", type=Path, action="append", default=[], metavar="FILE.shp",
+                         help="barrier vector file (may be given several times)")
+    farsite.add_argument("--dead-moisture", choices=[m.value for m in DeadMoistureModel],
+                         default=DeadMoistureModel.FARSITE_NELSON_2000.value,
+                         help="dead fuel moistures: conditioned by the RAWS stream as FARSITE does (Nelson 2000; "
+                         "default), or held at the inputs file's values (none)")
     run.add_argument(
         "--form", type=_form, default=Form.ATOMIC, metavar="{atomic,coupled}",
         help="atomic: the cell space closed under coupling into one atomic model; coupled: one atomic model "
@@ -84,10 +101,13 @@ def _run(args: argparse.Namespace) -> int:
     # Imported here: the simulator (and its numba code) is loaded only by the commands that simulate.
     from firedevs.forest.run import simulate
 
-    scenario = load_scenario(args.scenario)
+    scenario, warnings = _run_scenario(args)
+    for warning in warnings:
+        print(f"firedevs: warning: {warning}", file=sys.stderr)
     out_dir = args.out if args.out is not None else DEFAULT_OUT_ROOT / f"{scenario.name}-{args.form.value}"
     check_output_dir(out_dir)  # refuse now, not after a long simulation
-    result = simulate(scenario, args.form)
+    with progress_bar(scenario.cells, scenario.until_s, quiet=args.quiet) as progress:
+        result = simulate(scenario, args.form, progress=progress)
     # Files first: a closed stdout (`firedevs run | head`) must not cost the run its outputs.
     paths = write_outputs(result, out_dir)
     print(format_table(result))
@@ -97,6 +117,23 @@ def _run(args: argparse.Namespace) -> int:
         for path in paths:
             print(f"  {path.name:<{width}}  {describe_output(path.name)}")
     return 0
+
+
+def _run_scenario(args: argparse.Namespace) -> tuple[Scenario, tuple[str, ...]]:
+    """The scenario `run` simulates, a FARSITE project's (--farsite) or a scenario file's, and its warnings."""
+    if args.farsite is None:
+        given = [f"--{name.replace('_', '-')}" for name in ("lcp", "ignition") if getattr(args, name) is not None]
+        given += ["--barrier"] if args.barrier else []
+        if given:
+            raise InvalidInputError(f"{', '.join(given)}: only with --farsite FILE.input")
+        return load_scenario_with_warnings(args.scenario if args.scenario is not None else DEFAULT_SCENARIO)
+    if args.scenario is not None:
+        raise InvalidInputError(f"give a scenario ({args.scenario!r}) or --farsite, not both")
+    if args.lcp is None:
+        raise InvalidInputError("--farsite needs the project's landscape: --lcp FILE.lcp")
+    built = farsite_scenario(args.farsite, lcp=args.lcp, ignition=args.ignition, barriers=args.barrier,
+                             dead_moisture=DeadMoistureModel(args.dead_moisture))  # fmt: skip
+    return built.scenario, built.warnings
 
 
 @dataclass(frozen=True)

@@ -7,6 +7,7 @@ import math
 import resource
 import time
 import tracemalloc
+from typing import Protocol
 
 import numpy as np
 
@@ -19,6 +20,19 @@ from firedevs.forest.result import CellPhase, FireResult, burning_phase
 from firedevs.forest.scenario import Form, Grid, Ignition, Scenario, Terrain, WeatherEntry
 
 _BURNING_BY_SENT = np.array([burning_phase(n) for n in range(9)], dtype=np.uint8)
+#: Steps of the simulator between two looks at the progress bar: enough that the look costs nothing.
+PROGRESS_SLICE_STEPS = 2000
+#: Counting the burned cells for the bar may take at most this share of the run's wall time (the coupled
+#: form counts by visiting every cell); between counts the bar shows the last count.
+PROGRESS_COUNT_SHARE = 0.02
+
+
+class Progress(Protocol):
+    """What the simulation loop reports to: `firedevs.cli._progress.ProgressBar` is one."""
+
+    def due(self) -> bool: ...
+
+    def __call__(self, sim_time_s: float, cells_burned: int) -> None: ...
 
 
 class _CoupledReader:
@@ -53,6 +67,9 @@ class _CoupledReader:
         """Time of the last transition of a cell when the simulation has reached ``time_s``."""
         return max((cell.time_last for cell in self.space.cells), default=0.0)
 
+    def burned_count(self) -> int:
+        return sum(1 for cell in self.space.cells if type(cell.state) is Burning or type(cell.state) is Ash)
+
 
 class _AtomicReader:
     """Reads arrival times and map phases off the ForestCellSpace atomic's arrays."""
@@ -81,6 +98,9 @@ class _AtomicReader:
     def end_time(self, time_s: float) -> float:
         return self.state.end_time_s(time_s)
 
+    def burned_count(self) -> int:
+        return int(np.count_nonzero(~np.isnan(self.state.arrival)))
+
 
 def build_model(scenario: Scenario, form: Form, precision: TimePrecision = TimePrecision.FLOAT64) -> tuple[Coupled, _CoupledReader | _AtomicReader]:
     """The fire model of ``scenario`` in ``form``, and a reader of its cells."""
@@ -91,7 +111,40 @@ def build_model(scenario: Scenario, form: Form, precision: TimePrecision = TimeP
     return top, _AtomicReader(atomic)
 
 
-def _run(scenario: Scenario, form: Form, precision: TimePrecision) -> FireResult:
+class _ProgressFeed:
+    """Runs the simulator in slices and reports between them, the count of burned cells kept cheap."""
+
+    def __init__(self, simulator: Simulator, reader: _CoupledReader | _AtomicReader, progress: Progress | None) -> None:
+        self.simulator, self.reader, self.progress = simulator, reader, progress
+        self.started = time.perf_counter()
+        self.counting_s = 0.0
+        self.burned = 0
+
+    def run(self, until: float) -> None:
+        simulator, progress = self.simulator, self.progress
+        if progress is None:
+            simulator.run(until=until)
+            return
+        while True:
+            simulator.run(until=until, max_steps=PROGRESS_SLICE_STEPS)
+            next_time = simulator.time_next
+            if next_time > until or next_time == INFINITY:
+                break
+            if progress.due():
+                self._report(simulator.time)
+        if progress.due():
+            self._report(simulator.time)
+
+    def _report(self, sim_time_s: float) -> None:
+        now = time.perf_counter()
+        if self.counting_s <= PROGRESS_COUNT_SHARE * (now - self.started):
+            self.burned = self.reader.burned_count()
+            self.counting_s += time.perf_counter() - now
+        assert self.progress is not None
+        self.progress(sim_time_s, self.burned)
+
+
+def _run(scenario: Scenario, form: Form, precision: TimePrecision, progress: Progress | None = None) -> FireResult:
     started = time.perf_counter()
     top, reader = build_model(scenario, form, precision)
     simulator = Simulator(top)
@@ -99,12 +152,13 @@ def _run(scenario: Scenario, form: Form, precision: TimePrecision) -> FireResult
     until = INFINITY if scenario.until_s is None else scenario.until_s
     snapshots: dict[float, np.ndarray] = {}
     shape = (scenario.grid.rows, scenario.grid.cols)
+    feed = _ProgressFeed(simulator, reader, progress)
     for report_time in scenario.report_times_s:
         if report_time > until:
             break
-        simulator.run(until=report_time)
+        feed.run(report_time)
         snapshots[report_time] = reader.phases(report_time).reshape(shape)
-    simulator.run(until=until)
+    feed.run(until)
     finished = time.perf_counter()
     arrival = reader.arrival().reshape(shape)
     result = FireResult(
@@ -183,13 +237,16 @@ def simulate(
     *,
     measure_memory: bool = False,
     precision: TimePrecision = TimePrecision.FLOAT64,
+    progress: Progress | None = None,
 ) -> FireResult:
     """Run ``scenario`` in ``form``. With ``measure_memory`` the model is also built and run once under
-    tracemalloc to measure its memory; times come from a separate, untraced run."""
+    tracemalloc to measure its memory; times come from a separate, untraced run.  ``progress`` is called
+    with the simulated time and the cells burned between slices of `PROGRESS_SLICE_STEPS` steps, when
+    its ``due()`` says it would draw."""
     if form is Form.ATOMIC:
         warm_up()
     model_bytes = measure_model_bytes(scenario, form, precision) if measure_memory else None
-    result = _run(scenario, form, precision)
+    result = _run(scenario, form, precision, progress)
     if model_bytes is None:
         return result
     return FireResult(**{**result.__dict__, "model_bytes": model_bytes})

@@ -1,0 +1,241 @@
+"""FARSITE projects as scenarios, from tiny project files written into tmp_path: what is read, in which units,
+what is warned about, per-entry moistures in the rates, the TOML form, and bad input through the real CLI
+(exit 2, a message naming the file, no output directory)."""
+
+from __future__ import annotations
+
+import io
+import math
+import re
+from pathlib import Path
+
+import numpy as np
+import pyogrio.raw
+import pytest
+import rasterio
+import rasterio.shutil
+import shapely
+from rasterio.crs import CRS
+from rasterio.transform import Affine
+
+from firedevs.cli import main
+from firedevs.cli._progress import ProgressBar
+from firedevs.errors import DataFileError
+from firedevs.fire import DeadMoistureModel, FuelMoisture, surface_fire
+from firedevs.forest.farsite_project import farsite_scenario, lcp_latitude_deg, load_scenario_with_warnings
+from firedevs.forest.rates import landscape_rates
+from firedevs.forest.run import simulate
+from firedevs.forest.scenario import Form, load_scenario, scenario_to_toml
+
+# A 20 x 30 grid of 30 m cells in CONUS Albers (EPSG:5070), its north-west corner at (1000, 2000).
+ROWS, COLS, CELL = 20, 30, 30.0
+X0, Y0 = 1000.0, 2000.0
+MPH_TO_MPS = 0.44704  # 1 mile (1609.344 m) per hour, exact by definition
+RAWS = "RAWS_ELEVATION: 500\nRAWS_UNITS: English\nRAWS: 3\n" + "".join(
+    f"2013 4 26 {hour}00 77 25 0.00 {speed} {direction} 25\n"
+    for hour, speed, direction in ((12, 3, 0), (13, 6, 90), (14, 3, 180))
+)
+
+
+def _map(col: float, row: float) -> tuple[float, float]:
+    return X0 + col * CELL, Y0 - row * CELL
+
+
+def _write_lcp(path: Path, *, latitude: int = 45) -> Path:
+    """A flat grass landscape (fuel model 1, elevation 100 m) as an LCP file, through GDAL's LCP driver."""
+    bands = np.zeros((5, ROWS, COLS), dtype=np.int16)  # elevation, slope, aspect, fuel, canopy cover
+    bands[0], bands[3] = 100, 1
+    staging = path.with_suffix(".staging.tif")
+    with rasterio.open(staging, "w", driver="GTiff", width=COLS, height=ROWS, count=5, dtype="int16",
+                       crs=CRS.from_epsg(5070), transform=Affine(CELL, 0.0, X0, 0.0, -CELL, Y0)) as raster:  # fmt: skip
+        raster.write(bands)
+    rasterio.shutil.copy(staging, path, driver="LCP", LATITUDE=latitude, LINEAR_UNIT="METER")
+    return path
+
+
+def _write_vector(path: Path, geometries: list, *, crs: str | None = "EPSG:5070") -> Path:
+    kind = {0: "Point", 1: "LineString", 3: "Polygon"}[shapely.get_type_id(geometries[0])]
+    pyogrio.raw.write(path, shapely.to_wkb(np.array(geometries, dtype=object)), [], [], geometry_type=kind, crs=crs)
+    return path
+
+
+def _project(tmp_path: Path, *, raws: str = RAWS, extra: str = "", end: str = "1500") -> dict[str, Path]:
+    """inputs file (its RAWS stream in weather.raws), landscape and a one-point ignition at cell (10, 5)."""
+    (tmp_path / "weather.raws").write_text(raws)
+    inputs = tmp_path / "project.input"
+    inputs.write_text(
+        "FARSITE INPUTS FILE VERSION 1.0\nFARSITE_START_TIME: 04 26 1200\n"
+        f"FARSITE_END_TIME: 04 26 {end}\nFARSITE_TIMESTEP: 60\nFUEL_MOISTURES_DATA: 1\n0 3 4 6 70 100\n"
+        "RAWS_FILE: C:/elsewhere/weather.raws\n" + extra  # found beside the inputs file, as FARSITE projects need
+    )
+    return {
+        "input": inputs,
+        "lcp": _write_lcp(tmp_path / "land.lcp"),
+        "ignition": _write_vector(tmp_path / "ignition.shp", [shapely.Point(_map(5.5, 10.5))]),
+    }
+
+
+def test_a_project_reads_as_a_scenario_in_si_units(tmp_path: Path) -> None:
+    files = _project(tmp_path, extra="FARSITE_SPOT_PROBABILITY: 0.05\n")
+    built = farsite_scenario(files["input"], lcp=files["lcp"], ignition=files["ignition"],
+                             dead_moisture=DeadMoistureModel.NONE)  # fmt: skip
+    scenario = built.scenario
+    assert (scenario.grid.rows, scenario.grid.cols, scenario.grid.cell_size_m) == (ROWS, COLS, CELL)
+    assert scenario.until_s == 3 * 3600.0
+    assert scenario.report_times_s == (3600.0, 7200.0, 10800.0)
+    assert [(e.time_s, e.wind_from_deg) for e in scenario.weather] == [(0.0, 0.0), (3600.0, 90.0), (7200.0, 180.0)]
+    # 3 and 6 mph, 20-ft winds: the conversion is exact, so only float rounding separates them.
+    np.testing.assert_allclose([e.wind_speed_mps for e in scenario.weather],
+                               [3 * MPH_TO_MPS, 6 * MPH_TO_MPS, 3 * MPH_TO_MPS], rtol=1e-12)  # fmt: skip
+    assert scenario.wind_height.value == "20ft" and scenario.wind_adjustment_factor is None
+    assert [(i.row, i.col, i.time_s) for i in scenario.ignitions] == [(10, 5, 0.0)]
+    assert scenario.moisture == FuelMoisture(0.03, 0.04, 0.06, 0.70, 1.00)
+    assert all(entry.moisture is None for entry in scenario.weather)
+    joined = "\n".join(built.warnings)
+    assert "spotting" in joined and "dead fuel moisture conditioning" in joined  # held moistures are warned of
+
+
+def test_nelson_moistures_at_each_interval_middle(tmp_path: Path) -> None:
+    """Each entry carries the conditioned moistures at the middle of its hour.  Oracle without the stick
+    model: FARSITE's 1-h rule (4 E + M10) / 5 starts from E = the input 1-h 3 % and M10 = 4 %, so the first
+    half hour's 1-h lies between 3.2 % and 4 % (docs/farsite.md); live moistures stay as given.  Catches
+    moistures taken at the entry's start (3.2 % exactly) or never conditioned (3 %)."""
+    files = _project(tmp_path)
+    built = farsite_scenario(files["input"], lcp=files["lcp"], ignition=files["ignition"])
+    moistures = [entry.moisture for entry in built.scenario.weather]
+    assert all(m is not None for m in moistures)
+    assert 0.032 < moistures[0].dead_1h < 0.040
+    assert moistures[0].live_herb == 0.70 and moistures[0].live_woody == 1.00
+    assert all(0.02 <= m.dead_1h < 0.10 for m in moistures)
+    assert not any("conditioning" in w for w in built.warnings)  # it is modelled now
+    assert lcp_latitude_deg(files["lcp"]) == 45.0
+
+
+def test_the_rates_burn_each_entry_s_own_moisture(tmp_path: Path) -> None:
+    """The table's head rate under each entry is behave's (firedevs.fire.surface_fire) for that entry's
+    moisture; catches a table built from the scenario's one moisture for every entry."""
+    files = _project(tmp_path)
+    scenario = farsite_scenario(files["input"], lcp=files["lcp"], ignition=files["ignition"]).scenario
+    rates = landscape_rates(scenario)
+    for k, entry in enumerate(scenario.weather):
+        expected = surface_fire(1, entry.moisture, entry.wind_speed_mps, entry.wind_from_deg, 0.0, 0.0,
+                                scenario.spread_options())  # fmt: skip
+        assert rates.ros_max_mps[k, 0] == pytest.approx(expected.ros_max_mps, rel=1e-12)  # the same float64 arithmetic
+    # And the moistures matter: a wetter 1-h than the inputs file's 3 % gives a slower fire than it would.
+    dry = surface_fire(1, scenario.moisture, scenario.weather[0].wind_speed_mps, 0.0, 0.0, 0.0, scenario.spread_options())
+    assert rates.ros_max_mps[0, 0] < dry.ros_max_mps
+
+
+def test_the_toml_form_gives_the_same_scenario_and_round_trips(tmp_path: Path) -> None:
+    files = _project(tmp_path)
+    barrier = _write_vector(tmp_path / "road.shp", [shapely.LineString([_map(0.5, 3.5), _map(29.5, 3.5)])])
+    toml = tmp_path / "fire.toml"
+    toml.write_text(f'name = "tiny"\n[farsite]\ninput = "project.input"\nlcp = "land.lcp"\nignition = "ignition.shp"\n'
+                    '[moisture]\nmodel = "farsite-nelson-2000"\n[[barrier]]\npath = "road.shp"\n')  # fmt: skip
+    loaded, warnings = load_scenario_with_warnings(toml)
+    direct = farsite_scenario(files["input"], lcp=files["lcp"], ignition=files["ignition"], barriers=[barrier],
+                              name="tiny")  # fmt: skip
+    assert loaded == direct.scenario and warnings == direct.warnings
+    assert {(3, c) for c in range(COLS)} <= set(loaded.nonflammable)  # the road's cells (row 3, every column)
+    assert loaded == load_scenario(toml)
+    written = tmp_path / "written.toml"
+    written.write_text(scenario_to_toml(loaded))
+    assert load_scenario(written) == loaded  # per-entry moistures written and read back bit for bit
+
+
+def test_a_barrier_stops_the_fire(tmp_path: Path) -> None:
+    """A road across the grid north of the ignition: nothing north of it burns, though the wind turns."""
+    files = _project(tmp_path)
+    road = _write_vector(tmp_path / "road.shp", [shapely.LineString([_map(0.0, 3.5), _map(30.0, 8.7)])])
+    scenario = farsite_scenario(files["input"], lcp=files["lcp"], ignition=files["ignition"], barriers=[road]).scenario
+    result = simulate(scenario, Form.ATOMIC)
+    burned = ~np.isnan(result.arrival_time_s)
+    blocked = {cell for cell in scenario.nonflammable}
+    assert burned.sum() > 50
+    assert not burned[:3].any()  # north of the line everywhere
+    assert not any(burned[r, c] for r, c in blocked)
+
+
+def test_the_progress_bar_is_fed_and_changes_nothing(tmp_path: Path) -> None:
+    """Slicing the run for the bar must not change one arrival time; the bar (drawn at every call with a
+    clock that jumps 10 s a call) sees the simulated time grow to the end."""
+    files = _project(tmp_path)
+    scenario = farsite_scenario(files["input"], lcp=files["lcp"], ignition=files["ignition"]).scenario
+    ticks = iter(range(0, 10**6, 10))
+    stream = io.StringIO()
+    bar = ProgressBar(total_cells=scenario.cells, until_s=scenario.until_s, stream=stream, enabled=True,
+                      clock=lambda: float(next(ticks)))  # fmt: skip
+    with_bar = simulate(scenario, Form.ATOMIC, progress=bar)
+    plain = simulate(scenario, Form.ATOMIC)
+    np.testing.assert_array_equal(with_bar.arrival_time_s, plain.arrival_time_s)
+    drawn = stream.getvalue()
+    assert "cells burned" in drawn and f"of {scenario.until_s:.0f} s" in drawn
+
+
+def _cli(tmp_path: Path, files: dict[str, Path], *extra: str) -> tuple[int, Path]:
+    out = tmp_path / "out"
+    code = main(["run", "--farsite", str(files["input"]), "--lcp", str(files["lcp"]),
+                 "--ignition", str(files["ignition"]), "--out", str(out), "--quiet", *extra])  # fmt: skip
+    return code, out
+
+
+def test_cli_runs_a_project_and_warns(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    files = _project(tmp_path, extra="FARSITE_ACCELERATION_ON: 1\n")
+    code, out = _cli(tmp_path, files)
+    captured = capsys.readouterr()
+    assert code == 0, captured.err
+    assert "firedevs: warning:" in captured.err and "acceleration" in captured.err
+    assert (out / "arrival_time.asc").is_file() and (out / "perimeters.geojson").is_file()
+
+
+@pytest.mark.parametrize(
+    ("case", "expected"),
+    [
+        ("no weather stream", r"project\.input.*(weather|RAWS)"),
+        ("bad raws line", r"weather\.raws.*line 5"),
+        ("ignition outside", r"ignition\.shp: feature 0 lies outside the landscape"),
+        ("missing prj", r"ignition\.shp: the file has no coordinate reference system"),
+    ],
+)
+def test_cli_bad_input_exits_2_naming_the_file_with_no_output(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], case: str, expected: str
+) -> None:
+    files = _project(tmp_path)
+    if case == "no weather stream":
+        files["input"].write_text(files["input"].read_text().replace("RAWS_FILE: C:/elsewhere/weather.raws\n", ""))
+    elif case == "bad raws line":
+        (tmp_path / "weather.raws").write_text(RAWS.replace("2013 4 26 1300 77 25 0.00 6 90 25", "2013 4 26 1300 77 25 x 6 90 25"))
+    elif case == "ignition outside":
+        _write_vector(files["ignition"], [shapely.Point(_map(40.0, 10.0))])
+    else:
+        files["ignition"].with_suffix(".prj").unlink()
+    code, out = _cli(tmp_path, files)
+    error = capsys.readouterr().err
+    assert code == 2
+    assert error.startswith("firedevs: error:")
+    assert re.search(expected, error), error
+    assert not out.exists() and not list(tmp_path.glob(".out*"))
+
+
+def test_an_ignition_in_another_crs_is_reprojected(tmp_path: Path) -> None:
+    """The ignition point written in WGS 84 lights the same cell as written in the landscape's CRS
+    (the oracle is pyproj's own transformation of the cell centre, done here)."""
+    import pyproj
+
+    files = _project(tmp_path)
+    to_wgs84 = pyproj.Transformer.from_crs(5070, 4326, always_xy=True)
+    lon, lat = to_wgs84.transform(*_map(5.5, 10.5))
+    geographic = _write_vector(tmp_path / "wgs84.shp", [shapely.Point(lon, lat)], crs="EPSG:4326")
+    scenario = farsite_scenario(files["input"], lcp=files["lcp"], ignition=geographic).scenario
+    assert [(i.row, i.col) for i in scenario.ignitions] == [(10, 5)]
+
+
+def test_a_bad_lcp_latitude_and_missing_landscape_are_refused(tmp_path: Path) -> None:
+    files = _project(tmp_path)
+    with pytest.raises(DataFileError, match="needs its landscape"):
+        farsite_scenario(files["input"], ignition=files["ignition"])
+    short = tmp_path / "short.lcp"
+    short.write_bytes(b"\x15\x00")
+    with pytest.raises(DataFileError, match="too short"):
+        lcp_latitude_deg(short)
+    assert math.isfinite(lcp_latitude_deg(files["lcp"]))
