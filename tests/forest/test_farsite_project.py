@@ -20,7 +20,7 @@ from rasterio.transform import Affine
 
 from firedevs.cli import main
 from firedevs.cli._progress import ProgressBar
-from firedevs.errors import DataFileError
+from firedevs.errors import DataFileError, ScenarioError
 from firedevs.fire import DeadMoistureModel, FuelMoisture, surface_fire
 from firedevs.forest.farsite_project import farsite_scenario, lcp_latitude_deg, load_scenario_with_warnings
 from firedevs.forest.rates import landscape_rates
@@ -204,7 +204,8 @@ def test_cli_bad_input_exits_2_naming_the_file_with_no_output(
     if case == "no weather stream":
         files["input"].write_text(files["input"].read_text().replace("RAWS_FILE: C:/elsewhere/weather.raws\n", ""))
     elif case == "bad raws line":
-        (tmp_path / "weather.raws").write_text(RAWS.replace("2013 4 26 1300 77 25 0.00 6 90 25", "2013 4 26 1300 77 25 x 6 90 25"))
+        bad = RAWS.replace("2013 4 26 1300 77 25 0.00 6 90 25", "2013 4 26 1300 77 25 x 6 90 25")  # line 5
+        (tmp_path / "weather.raws").write_text(bad)
     elif case == "ignition outside":
         _write_vector(files["ignition"], [shapely.Point(_map(40.0, 10.0))])
     else:
@@ -239,3 +240,22 @@ def test_a_bad_lcp_latitude_and_missing_landscape_are_refused(tmp_path: Path) ->
     with pytest.raises(DataFileError, match="too short"):
         lcp_latitude_deg(short)
     assert math.isfinite(lcp_latitude_deg(files["lcp"]))
+
+
+def test_barriers_and_the_moisture_model_key_in_an_ordinary_scenario(tmp_path: Path) -> None:
+    """[[barrier]] works with a plain [landscape]; a conditioning model needs a [farsite] project's
+    weather stream and is refused elsewhere, naming the key."""
+    files = _project(tmp_path)
+    _write_vector(tmp_path / "road.shp", [shapely.LineString([_map(0.5, 3.5), _map(29.5, 3.5)])])
+    body = ('name = "plain"\n[landscape]\nlcp = "land.lcp"\n[moisture]\nMODEL'
+            "dead_1h = 0.03\ndead_10h = 0.04\ndead_100h = 0.06\nlive_herb = 0.7\nlive_woody = 1.0\n"
+            "[[weather]]\ntime_s = 0\nwind_speed_mps = 1.0\nwind_from_deg = 0\n"
+            "[[ignition]]\nrow = 10\ncol = 5\ntime_s = 0\n[[barrier]]\npath = \"road.shp\"\n")  # fmt: skip
+    plain = tmp_path / "plain.toml"
+    plain.write_text(body.replace("MODEL", 'model = "none"\n'))
+    scenario = load_scenario(plain)
+    assert scenario.nonflammable == tuple((3, c) for c in range(COLS))
+    plain.write_text(body.replace("MODEL", 'model = "farsite-nelson-2000"\n'))
+    with pytest.raises(ScenarioError, match=r"\[moisture\] model: 'farsite-nelson-2000' .* needs a \[farsite\] project"):
+        load_scenario(plain)
+    assert files["lcp"].is_file()

@@ -62,6 +62,9 @@ REPORT_INTERVAL_S = 3600.0
 #: fuels flag, ground fuels flag, then the latitude).
 _LCP_LATITUDE_OFFSET = 8
 
+#: Relief (m) above which one conditioning site is warned about: FARSITE's elevation classes are 200 m.
+_ONE_SITE_RELIEF_M = 200.0
+
 _FARSITE_KEYS = (("input",), ("lcp", "ignition"))
 _FARSITE_TOP = ("name", "farsite", "moisture", "barrier", "landscape")
 
@@ -215,15 +218,16 @@ def _moisture_site(landscape: Landscape, lcp: str | Path | None, station_elevati
                             "file's header; give the landscape as an .lcp file, or choose the moisture model 'none'")
     latitude = lcp_latitude_deg(source)
     flammable = ~landscape.nonflammable()
-    elevation = station_elevation_m
+    elevation, relief = station_elevation_m, 0.0
     if landscape.elevation_m is not None and flammable.any():
-        elevation = float(np.median(np.asarray(landscape.elevation_m)[flammable]))
+        heights = np.asarray(landscape.elevation_m)[flammable]
+        elevation, relief = float(np.median(heights)), float(np.ptp(heights))
+    sloped = flammable.any() and float(np.asarray(landscape.slope)[flammable].max()) > 0.0
     note = ""
-    slope = np.asarray(landscape.slope)[flammable] if flammable.any() else np.zeros(1)
-    relief = 0.0 if landscape.elevation_m is None or not flammable.any() else float(np.ptp(np.asarray(landscape.elevation_m)[flammable]))
-    if slope.max() > 0.0 or relief > 200.0:
-        note = (f"dead fuel moistures are conditioned for one site (latitude {latitude:g}, elevation {elevation:.0f} m, "
-                "flat, open): FARSITE's per-site classes of slope, aspect and elevation are not modelled")
+    if sloped or relief > _ONE_SITE_RELIEF_M:
+        note = (f"dead fuel moistures are conditioned for one site (latitude {latitude:g}, elevation "
+                f"{elevation:.0f} m, flat, open): FARSITE's per-site classes of slope, aspect and elevation are "
+                "not modelled")  # fmt: skip
     return MoistureSite(latitude_deg=latitude, elevation_m=elevation), note
 
 
@@ -265,8 +269,10 @@ def farsite_run_from_document(document: Mapping[str, Any], base_dir: Path) -> Fa
     if ("lcp" in table) == ("landscape" in document):
         raise ScenarioError("[farsite]: give the landscape either as [farsite] lcp or as a [landscape] table")
     landscape = _landscape_from(document, base_dir) if "landscape" in document else None
-    barriers = [_path(f"[[barrier]] {number}: path", entry["path"], base_dir)
-                for number, entry in enumerate(_array_of_tables(document, "barrier"), start=1)] if "barrier" in document else []  # fmt: skip
+    barriers = []
+    if "barrier" in document:
+        barriers = [_path(f"[[barrier]] {number}: path", entry["path"], base_dir)
+                    for number, entry in enumerate(_array_of_tables(document, "barrier"), start=1)]  # fmt: skip
     return farsite_scenario(
         _path("[farsite] input", table["input"], base_dir),
         lcp=_path("[farsite] lcp", table["lcp"], base_dir) if "lcp" in table else None,

@@ -25,6 +25,7 @@ import numpy as np
 
 from firedevs.errors import DataFileError, ScenarioError
 from firedevs.fire import (
+    DeadMoistureModel,
     FireInputError,
     FuelMoisture,
     HerbaceousTransfer,
@@ -679,7 +680,11 @@ def _moisture_table(document: Mapping[str, Any]) -> FuelMoisture:
     "farsite-nelson-2000" needs a weather stream with air temperature and humidity: a [farsite] project)."""
     table = document.get("moisture")
     if isinstance(table, dict) and MOISTURE_MODEL_KEY in table:
-        _choice(f"[moisture] {MOISTURE_MODEL_KEY}", table[MOISTURE_MODEL_KEY], ("none",))
+        if table[MOISTURE_MODEL_KEY] == DeadMoistureModel.FARSITE_NELSON_2000.value:
+            _fail(f"[moisture] {MOISTURE_MODEL_KEY}",
+                  f"{DeadMoistureModel.FARSITE_NELSON_2000.value!r} conditions the moistures by a RAWS stream's air "
+                  "temperature, humidity and cloud cover: it needs a [farsite] project; use 'none' here")  # fmt: skip
+        _choice(f"[moisture] {MOISTURE_MODEL_KEY}", table[MOISTURE_MODEL_KEY], (DeadMoistureModel.NONE.value,))
         table = {key: value for key, value in table.items() if key != MOISTURE_MODEL_KEY}
         document = {**document, "moisture": table}
     return _moisture_from(_table(document, "moisture"))
