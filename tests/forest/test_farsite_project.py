@@ -41,10 +41,11 @@ def _map(col: float, row: float) -> tuple[float, float]:
     return X0 + col * CELL, Y0 - row * CELL
 
 
-def _write_lcp(path: Path, *, latitude: int = 45) -> Path:
-    """A flat grass landscape (fuel model 1, elevation 100 m) as an LCP file, through GDAL's LCP driver."""
+def _write_lcp(path: Path, *, latitude: int = 45, fuel: np.ndarray | None = None) -> Path:
+    """A flat landscape (grass, fuel model 1, unless `fuel` says otherwise; elevation 100 m) as an LCP file,
+    through GDAL's LCP driver."""
     bands = np.zeros((5, ROWS, COLS), dtype=np.int16)  # elevation, slope, aspect, fuel, canopy cover
-    bands[0], bands[3] = 100, 1
+    bands[0], bands[3] = 100, 1 if fuel is None else fuel
     staging = path.with_suffix(".staging.tif")
     with rasterio.open(staging, "w", driver="GTiff", width=COLS, height=ROWS, count=5, dtype="int16",
                        crs=CRS.from_epsg(5070), transform=Affine(CELL, 0.0, X0, 0.0, -CELL, Y0)) as raster:  # fmt: skip
@@ -59,18 +60,19 @@ def _write_vector(path: Path, geometries: list, *, crs: str | None = "EPSG:5070"
     return path
 
 
-def _project(tmp_path: Path, *, raws: str = RAWS, extra: str = "", end: str = "1500") -> dict[str, Path]:
+def _project(tmp_path: Path, *, raws: str = RAWS, extra: str = "", end: str = "1500",
+             moistures: str = "1\n0 3 4 6 70 100\n", fuel: np.ndarray | None = None) -> dict[str, Path]:
     """inputs file (its RAWS stream in weather.raws), landscape and a one-point ignition at cell (10, 5)."""
     (tmp_path / "weather.raws").write_text(raws)
     inputs = tmp_path / "project.input"
     inputs.write_text(
         "FARSITE INPUTS FILE VERSION 1.0\nFARSITE_START_TIME: 04 26 1200\n"
-        f"FARSITE_END_TIME: 04 26 {end}\nFARSITE_TIMESTEP: 60\nFUEL_MOISTURES_DATA: 1\n0 3 4 6 70 100\n"
+        f"FARSITE_END_TIME: 04 26 {end}\nFARSITE_TIMESTEP: 60\nFUEL_MOISTURES_DATA: {moistures}"
         "RAWS_FILE: C:/elsewhere/weather.raws\n" + extra  # found beside the inputs file, as FARSITE projects need
     )
     return {
         "input": inputs,
-        "lcp": _write_lcp(tmp_path / "land.lcp"),
+        "lcp": _write_lcp(tmp_path / "land.lcp", fuel=fuel),
         "ignition": _write_vector(tmp_path / "ignition.shp", [shapely.Point(_map(5.5, 10.5))]),
     }
 
@@ -154,6 +156,20 @@ def test_a_barrier_stops_the_fire(tmp_path: Path) -> None:
     assert burned.sum() > 50
     assert not burned[:3].any()  # north of the line everywhere
     assert not any(burned[r, c] for r, c in blocked)
+
+
+def test_both_forms_agree_on_a_project_with_turning_winds_and_conditioned_moistures(tmp_path: Path) -> None:
+    """The coupled cells read the same per-entry table as the atomic form: their arrival times agree to the
+    bit, catching a form that falls back to the scenario's one moisture."""
+    files = _project(tmp_path)
+    scenario = farsite_scenario(files["input"], lcp=files["lcp"], ignition=files["ignition"]).scenario
+    coupled = simulate(scenario, Form.COUPLED)
+    atomic = simulate(scenario, Form.ATOMIC)
+    np.testing.assert_array_equal(coupled.arrival_time_s, atomic.arrival_time_s)
+    held = farsite_scenario(files["input"], lcp=files["lcp"], ignition=files["ignition"],
+                            dead_moisture=DeadMoistureModel.NONE).scenario  # fmt: skip
+    assert np.count_nonzero(~np.isnan(simulate(held, Form.ATOMIC).arrival_time_s)) > np.count_nonzero(
+        ~np.isnan(atomic.arrival_time_s))  # the drier inputs file's moistures burn more
 
 
 def test_the_progress_bar_is_fed_and_changes_nothing(tmp_path: Path) -> None:
@@ -259,3 +275,13 @@ def test_barriers_and_the_moisture_model_key_in_an_ordinary_scenario(tmp_path: P
     with pytest.raises(ScenarioError, match=r"\[moisture\] model: 'farsite-nelson-2000' .* needs a \[farsite\] project"):
         load_scenario(plain)
     assert files["lcp"].is_file()
+
+
+def test_several_moisture_lines_the_most_common_fuel_s_is_burnt_and_the_others_named(tmp_path: Path) -> None:
+    fuel = np.ones((ROWS, COLS), dtype=np.int16)
+    fuel[:, 20:] = 2  # a third of the cells are fuel model 2, with a line of its own
+    files = _project(tmp_path, moistures="2\n1 3 4 6 70 100\n2 5 6 8 70 100\n", fuel=fuel)
+    built = farsite_scenario(files["input"], lcp=files["lcp"], ignition=files["ignition"],
+                             dead_moisture=DeadMoistureModel.NONE)  # fmt: skip
+    assert built.scenario.moisture == FuelMoisture(0.03, 0.04, 0.06, 0.70, 1.00)  # fuel model 1's line
+    assert any("fuel models 2 moistures of their own" in w and "fuel model 1's" in w for w in built.warnings)

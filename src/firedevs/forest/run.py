@@ -131,17 +131,16 @@ class _ProgressFeed:
             if next_time > until or next_time == INFINITY:
                 break
             if progress.due():
-                self._report(simulator.time)
+                self._report(progress, simulator.time)
         if progress.due():
-            self._report(simulator.time)
+            self._report(progress, simulator.time)
 
-    def _report(self, sim_time_s: float) -> None:
+    def _report(self, progress: Progress, sim_time_s: float) -> None:
         now = time.perf_counter()
         if self.counting_s <= PROGRESS_COUNT_SHARE * (now - self.started):
             self.burned = self.reader.burned_count()
             self.counting_s += time.perf_counter() - now
-        assert self.progress is not None
-        self.progress(sim_time_s, self.burned)
+        progress(sim_time_s, self.burned)
 
 
 def _run(scenario: Scenario, form: Form, precision: TimePrecision, progress: Progress | None = None) -> FireResult:
