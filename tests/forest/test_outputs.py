@@ -395,6 +395,21 @@ def test_head_fire_follows_the_weather_at_arrival(tmp_path: Path) -> None:
         assert intensity[row, col] == pytest.approx(fire.fireline_intensity_kw_m, rel=1e-6), (row, col)
 
 
+def test_head_fire_burns_the_moisture_of_the_entry_in_force() -> None:
+    # A FARSITE project's entries carry conditioned moistures: the rasters must burn them, not the
+    # scenario's (the scenario's moisture used throughout would make the wet entry as fast as the dry).
+    wet = FuelMoisture(0.09, 0.10, 0.11, 0.7, 1.0)
+    weather = (TWO_WINDS[0], dataclasses.replace(TWO_WINDS[1], moisture=wet))
+    made = dataclasses.replace(result(), scenario=dataclasses.replace(scenario(), weather=weather))
+    rate, _ = outputs.head_fire_at_ignition(made)
+    before = surface_fire(1, made.scenario.moisture, 1.0, 0.0, 0.0, 0.0)
+    after = surface_fire(1, wet, 3.0, 90.0, 0.0, 0.0)
+    for (row, col), arrival in np.ndenumerate(ARRIVAL):
+        if not np.isnan(arrival):
+            fire = before if arrival < 30.0 else after
+            assert rate[row, col] == pytest.approx(fire.ros_max_mps, rel=1e-6), (row, col)  # float32: 1e-6
+
+
 def test_head_fire_rasters_are_written(tmp_path: Path) -> None:
     write_outputs(result(), tmp_path / "out")
     rate, intensity = outputs.head_fire_at_ignition(result())

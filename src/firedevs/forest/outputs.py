@@ -248,12 +248,16 @@ def head_fire_at_ignition(result: FireResult) -> tuple[np.ndarray, np.ndarray]:
             raise FiredevsError(f"the run ignited {int(np.count_nonzero(fuel == NO_FUEL))} cells that have no fuel")
         # The weather entry in force at each arrival: the last one at or before it (the first is at time 0).
         entry = np.searchsorted(weather_times, result.arrival_time_s[cells], side="right") - 1
-        fire = surface_fire_grid(
-            fuel, scenario.moisture, wind_mps[entry], wind_from_deg[entry], landscape.slope_deg_at(cells),
-            np.asarray(landscape.aspect_deg[cells], dtype=np.float64), options,
-        )  # fmt: skip
-        rate[cells] = fire.ros_max_mps
-        intensity[cells] = fire.fireline_intensity_kw_m
+        slope_deg = landscape.slope_deg_at(cells)
+        aspect_deg = np.asarray(landscape.aspect_deg[cells], dtype=np.float64)
+        # An entry may carry its own moisture (a FARSITE project's conditioned fuels): one call per entry.
+        for k in np.unique(entry):
+            at = entry == k
+            moisture = scenario.weather[k].moisture or scenario.moisture
+            fire = surface_fire_grid(fuel[at], moisture, wind_mps[k], wind_from_deg[k], slope_deg[at], aspect_deg[at],
+                                     options)  # fmt: skip
+            rate[cells[0][at], cells[1][at]] = fire.ros_max_mps
+            intensity[cells[0][at], cells[1][at]] = fire.fireline_intensity_kw_m
     return rate, intensity
 
 
