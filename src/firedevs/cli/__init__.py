@@ -18,6 +18,7 @@ _COMMAND_MODULES = (
     "firedevs.cli.fire_commands",
     "firedevs.cli.forest_commands",
     "firedevs.cli.ensemble_commands",
+    "firedevs.cli.view_commands",
 )
 
 
