@@ -97,16 +97,16 @@ def _nearest_phase(pixels: np.ndarray) -> np.ndarray:
     return distance.argmin(axis=-1), distance.min(axis=-1)
 
 
-@pytest.mark.parametrize("time_s", [300.0, 900.0])
+@pytest.mark.parametrize("time_s", [150.0, 300.0])
 def test_map_matches_the_runs_png_map(browser: object, paper_60: Path, time_s: float) -> None:
     """The plain map at a report time against map_t<t>.png, pixel by pixel, in the same colours.
 
     The page draws three states from the arrival times (unburned green, front yellow, burned black); the
     PNG splits burning cells into the spec's five colours by messages sent, which arrival times alone do
-    not give.  So: every pixel is within 8 (of 255, per channel: a browser's colour handling) of a
-    palette colour; burned versus unburned agree on every pixel; every pixel the page shows as front is a
+    not give.  So: every pixel is within 4 (of 255, per channel) of a palette colour (measured: exactly
+    on it; the slack is for a browser's colour management); burned versus unburned agree on every pixel; every pixel the page shows as front is a
     burning phase in the PNG (a cell with an unburned neighbour has a message left to send); and at most
-    15 % of the burned pixels are a burning sub-phase drawn black (measured: 2-9 % on paper-60)."""
+    10 % of the burned pixels are a burning sub-phase drawn black (measured: 1.5 % at 300 s on paper-60)."""
     png = np.asarray(Image.open(paper_60 / map_file_name(time_s)).convert("RGB"))
     page = Page(browser, paper_60 / "report.html")
     try:
@@ -125,7 +125,7 @@ def test_map_matches_the_runs_png_map(browser: object, paper_60: Path, time_s: f
     assert shot.shape == png.shape
     ours, off = _nearest_phase(shot)
     theirs, _ = _nearest_phase(png)
-    assert int(off.max()) <= 3 * 8**2
+    assert int(off.max()) <= 3 * 4**2
     burned_theirs = theirs >= CellPhase.BURNING_FRONT
     burned_ours = ours >= CellPhase.BURNING_FRONT
     np.testing.assert_array_equal(burned_ours, burned_theirs)
@@ -133,7 +133,7 @@ def test_map_matches_the_runs_png_map(browser: object, paper_60: Path, time_s: f
     assert np.all((theirs[front] >= CellPhase.BURNING_FRONT) & (theirs[front] <= CellPhase.BURNING_5))
     assert np.all(ours[burned_ours] != CellPhase.UNBURNED)
     black_but_burning = (ours == CellPhase.ASH) & (theirs != CellPhase.ASH)
-    assert 0 <= int(black_but_burning.sum()) <= 0.15 * int(burned_ours.sum())
+    assert 0 <= int(black_but_burning.sum()) <= 0.10 * int(burned_ours.sum())
 
 
 def test_text_from_the_files_is_shown_as_text(browser: object, paper_60: Path, tmp_path: Path) -> None:
