@@ -15,8 +15,9 @@ from PIL import Image
 from firedevs.forest.outputs import PHASE_COLOURS, map_file_name, write_outputs
 from firedevs.forest.result import CellPhase
 from firedevs.forest.run import simulate
-from firedevs.forest.scenario import Form, load_scenario
-from firedevs.gis import read_raster
+from firedevs.fire import FuelMoisture
+from firedevs.forest.scenario import Form, Ignition, Scenario, WeatherEntry, load_scenario
+from firedevs.gis import Landscape, SlopeUnits, read_raster
 from firedevs.view import write_report
 
 EVIL = "<img src=x onerror=alert(1)>"
@@ -97,29 +98,30 @@ def _nearest_phase(pixels: np.ndarray) -> np.ndarray:
     return distance.argmin(axis=-1), distance.min(axis=-1)
 
 
-@pytest.mark.parametrize("time_s", [150.0, 300.0])
-def test_map_matches_the_runs_png_map(browser: object, paper_60: Path, time_s: float) -> None:
+def _compare_with_png(browser: object, out: Path, time_s: float) -> None:
     """The plain map at a report time against map_t<t>.png, pixel by pixel, in the same colours.
 
     The page draws three states from the arrival times (unburned green, front yellow, burned black); the
     PNG splits burning cells into the spec's five colours by messages sent, which arrival times alone do
     not give.  So: every pixel is within 4 (of 255, per channel) of a palette colour (measured: exactly
-    on it; the slack is for a browser's colour management); burned versus unburned agree on every pixel; every pixel the page shows as front is a
+    on it; the slack is for a browser's colour management); each phase of unburned, nonflammable and
+    burned (any burning phase or ash) agrees on every pixel; every pixel the page shows as front is a
     burning phase in the PNG (a cell with an unburned neighbour has a message left to send); and at most
     10 % of the burned pixels are a burning sub-phase drawn black (measured: 1.5 % at 300 s on paper-60)."""
-    png = np.asarray(Image.open(paper_60 / map_file_name(time_s)).convert("RGB"))
-    page = Page(browser, paper_60 / "report.html")
+    png = np.asarray(Image.open(out / map_file_name(time_s)).convert("RGB"))
+    page = Page(browser, out / "report.html")
     try:
         page.page.select_option("#background", "plain")
         page.page.uncheck("#overlays")
         page.set_time(time_s)
-        shot_path = paper_60 / f"shot-{time_s:g}.png"
+        shot_path = out.parent / f"shot-{out.name}-{time_s:g}.png"
         # A screenshot of the page where the canvas lies (its box may start at a fractional pixel).
         box = page.page.locator("canvas.map").bounding_box()
         width, height = page.page.eval_on_selector("canvas.map", "el => [el.width, el.height]")
         clip = {"x": round(box["x"]), "y": round(box["y"]), "width": width, "height": height}
         page.page.screenshot(path=str(shot_path), clip=clip)
         shot = np.asarray(Image.open(shot_path).convert("RGB"))
+        assert page.errors == []
     finally:
         page.close()
     assert shot.shape == png.shape
@@ -129,11 +131,54 @@ def test_map_matches_the_runs_png_map(browser: object, paper_60: Path, time_s: f
     burned_theirs = theirs >= CellPhase.BURNING_FRONT
     burned_ours = ours >= CellPhase.BURNING_FRONT
     np.testing.assert_array_equal(burned_ours, burned_theirs)
+    np.testing.assert_array_equal(ours == CellPhase.NONFLAMMABLE, theirs == CellPhase.NONFLAMMABLE)
     front = ours == CellPhase.BURNING_FRONT
     assert np.all((theirs[front] >= CellPhase.BURNING_FRONT) & (theirs[front] <= CellPhase.BURNING_5))
-    assert np.all(ours[burned_ours] != CellPhase.UNBURNED)
     black_but_burning = (ours == CellPhase.ASH) & (theirs != CellPhase.ASH)
     assert 0 <= int(black_but_burning.sum()) <= 0.10 * int(burned_ours.sum())
+
+
+@pytest.mark.parametrize("time_s", [300.0, 900.0])
+def test_map_matches_the_runs_png_map(browser: object, paper_60: Path, time_s: float) -> None:
+    _compare_with_png(browser, paper_60, time_s)
+
+
+def _landscape_scenario() -> Scenario:
+    """A 40 x 60 landscape: grass (1) with a band of timber litter (8), a nonburnable road (98) with a gap,
+    and an elevation ramp with a ridge, so the page's background is a hillshade."""
+    rows, cols = np.mgrid[0:40, 0:60]
+    fuel = np.where((cols > 35) & (cols < 45), 8, 1).astype(np.int16)
+    fuel[20, :] = 98
+    fuel[20, 28:31] = 1
+    elevation = (200.0 + 2.0 * rows + 15.0 * np.exp(-((cols - 20.0) ** 2) / 50.0)).astype(np.float32)
+    flat = np.full(fuel.shape, 5.0, dtype=np.float32)
+    landscape = Landscape(fuel=fuel, slope=flat, aspect_deg=np.zeros_like(flat), slope_units=SlopeUnits.DEGREES,
+                          cell_size_m=2.0, elevation_m=elevation)  # fmt: skip
+    return Scenario(
+        name="view-landscape", landscape=landscape, moisture=FuelMoisture(0.03, 0.04, 0.05, 0.7, 1.0),
+        weather=(WeatherEntry(0.0, 2.0, 0.0),), ignitions=(Ignition(5, 30, 0.0),), report_times_s=(200.0, 400.0),
+    )  # fmt: skip
+
+
+def test_landscape_page_shows_the_hillshade_and_matches_the_png(browser: object, tmp_path: Path) -> None:
+    out = tmp_path / "landscape"
+    write_outputs(simulate(_landscape_scenario(), Form.ATOMIC), out)
+    write_report(out)
+    page = Page(browser, out / "report.html")
+    try:
+        assert page.errors == []
+        legend = page.page.text_content("#legend")
+        assert "hillshade of the elevation" in legend and "nonflammable" in legend
+        arrival, _ = read_raster(out / "arrival_time.tif", "arrival time")
+        shown = page.set_time(400.0)
+        assert int(page.page.text_content("#burned-cells")) == int(np.count_nonzero(arrival <= shown))
+        # 2 m cells: 4 m^2 each.
+        assert float(page.page.text_content("#burned-ha")) == pytest.approx(
+            np.count_nonzero(arrival <= shown) * 4.0 / 10_000, abs=5e-5)  # fmt: skip
+    finally:
+        page.close()
+    for time_s in (200.0, 400.0):
+        _compare_with_png(browser, out, time_s)
 
 
 def test_text_from_the_files_is_shown_as_text(browser: object, paper_60: Path, tmp_path: Path) -> None:

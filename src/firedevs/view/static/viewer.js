@@ -199,7 +199,6 @@ async function comparePage() {
     const m = f.measures;
     forms.push({ map: new FireMap($("maps"), `${f.form} form: simulation ${fmt(m.simulate_s, 3)} s, wall ${fmt(m.wall_s, 3)} s, peak RSS ${fmt(m.peak_rss_mib, 1)} MiB, ${fmt(m.bytes_per_cell, 1)} B/cell`, codes, null), burnedAt });
   }
-  DATA.arrival = DATA.forms[1].arrival;
   const differ = await unpack(DATA.differ_mask, Uint8Array);
   const verdict = DATA.differing_cells === 0 ? "the two forms agree in every cell" : `the forms differ in ${DATA.differing_cells} cells (magenta), first ${JSON.stringify(DATA.differing_sample)}`;
   $("legend").appendChild(el("span", verdict, { id: "differing" }));
@@ -239,6 +238,7 @@ async function ensemblePage() {
 
 async function main() {
   $("title").textContent = DATA.title;
+  if (DATA.kind === "compare") DATA.arrival = DATA.forms[1].arrival; // both forms share one quantum
   const notes = [];
   if (G.block > 1) notes.push(`The grid of ${G.rows} x ${G.cols} cells is drawn in blocks of ${G.block} x ${G.block} cells (at most 2048 on a side; a block shows the earliest arrival of its cells); the counts are of every cell, and the full rasters are the files beside this page.`);
   if (DATA.arrival) notes.push(`Arrival times are sent to the nearest ${DATA.arrival.quantum_s} s above (the slider's step), so the counts at each slider time are exact.`);
