@@ -99,3 +99,17 @@ def test_view_command_refuses_a_directory_that_is_no_output(tmp_path, capsys) ->
     assert main(["view", str(tmp_path)]) == 2
     assert "is not an output of firedevs run or ensemble" in capsys.readouterr().err
     assert not (tmp_path / "report.html").exists()
+
+
+def test_view_command_writes_the_page_where_asked(tmp_path, capsys) -> None:
+    from firedevs.forest.outputs import write_outputs
+    from firedevs.forest.run import simulate
+    from firedevs.forest.scenario import Form, load_scenario
+
+    out = tmp_path / "run"
+    write_outputs(simulate(load_scenario("paper-60"), Form.ATOMIC), out)
+    assert main(["view", str(out), "--out", str(tmp_path / "page.html")]) == 0
+    page = (tmp_path / "page.html").read_text()
+    assert page.startswith("<!DOCTYPE html>") and "default-src 'none'" in page
+    assert not (out / "report.html").exists()
+    assert f"wrote {tmp_path / 'page.html'}" in capsys.readouterr().out

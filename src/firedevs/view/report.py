@@ -202,14 +202,15 @@ def _run_summary(summary: dict) -> dict[str, object]:
 
 def run_page_data(out_dir: Path) -> dict[str, object]:
     """Everything the page of a `firedevs run` directory shows."""
+    # Imported here, as forest.outputs does: matplotlib takes most of a second to load.
+    from firedevs.forest.maps import PAPER_260_BURNED_HA
+
     result, georef, scenario_text = _load_run(out_dir)
     quantum = arrival_quantum_s(float(np.nanmax(result.arrival_time_s)) if result.ignited_cells else 0.0)
     nonflammable = np.asarray(result.scenario.cell_landscape().nonflammable())
     encoded = encode_arrivals(result.arrival_time_s, nonflammable, quantum)
     background, legend, background_kind = _background(result, georef, encoded.block)
     paper = result.scenario == BUILTIN_SCENARIOS["paper-260"]
-    from firedevs.forest.maps import PAPER_260_BURNED_HA
-
     return {
         "kind": "run", "title": f"{result.scenario.name}, {result.form.value} form",
         "grid": _grid_data(result.scenario, georef, encoded.block), "arrival": _arrival_data(encoded),
