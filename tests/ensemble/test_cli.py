@@ -28,8 +28,9 @@ def _nothing_written(out_dir: Path) -> None:
 def test_paper_60_as_it_stands(tmp_path, capsys) -> None:
     out_dir = tmp_path / "out"
     code = main(["ensemble", "paper-60", "--runs", "8", "--workers", "2", "--until", _PAPER_UNTIL_S, "--batch", "3",
-                 "--out", str(out_dir)])  # fmt: skip
+                 "--out", str(out_dir), "--view"])  # fmt: skip
     assert code == 0
+    assert "burn probability" in (out_dir / "report.html").read_text().lower()  # --view: the page (tests/view)
     with rasterio.open(out_dir / "burn_probability.tif") as raster:
         probability = raster.read(1)
         assert raster.transform.e == -1.0 and raster.transform.f == 60.0  # the local grid of forest outputs

@@ -102,6 +102,17 @@ def test_run(tiny: Path, tmp_path: Path, form: str, capsys: pytest.CaptureFixtur
     assert load_scenario(out / "scenario.toml") == load_scenario(tiny)
 
 
+def test_run_and_compare_write_their_pages_with_view(tiny: Path, tmp_path: Path) -> None:
+    # The pages themselves are tested in a browser (tests/view); here, that --view makes them, with the run's data.
+    out = tmp_path / "out"
+    assert main(["run", str(tiny), "--out", str(out), "--view", "--quiet"]) == 0
+    page = (out / "report.html").read_text()
+    assert 'id="burned-cells"' in page and "tiny" in page
+    compared = tmp_path / "compare.html"
+    assert main(["compare", str(tiny), "--json", "--view", str(compared)]) == 0
+    assert 'id="burned-cells"' in compared.read_text()
+
+
 def test_both_forms_write_the_same_arrival_times(tiny: Path, tmp_path: Path) -> None:
     arrivals = {}
     for form in Form:

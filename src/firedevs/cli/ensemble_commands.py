@@ -46,6 +46,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--batch", type=int, default=DEFAULT_BATCH, metavar="B",
                         help="runs per task (default: %(default)s)")
     parser.add_argument("--out", type=Path, metavar="DIR", help="output directory (default: firedevs-out/<scenario>-ensemble)")
+    parser.add_argument("--view", action="store_true", help="also write report.html, the burn probability in a browser page")
     parser.set_defaults(func=_ensemble)
 
 
@@ -78,5 +79,9 @@ def _ensemble(args: argparse.Namespace) -> int:
     print(f"scenario {scenario.name}: {plan.runs} runs (seed {plan.seed}), "
           f"{result.computed_batches} of {plan.batch_count} batches computed now")  # fmt: skip
     print(f"burned area: mean {sum(burned) / len(burned):.4g} ha, min {min(burned):.4g} ha, max {max(burned):.4g} ha")
+    if args.view:
+        from firedevs.view import write_report
+
+        write_report(out_dir)
     print(f"wrote the outputs to {out_dir}")
     return 0

@@ -74,6 +74,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     run.add_argument("--out", type=Path, metavar="DIR", help="output directory (default: firedevs-out/<scenario>-<form>)")
     run.add_argument("--quiet", action="store_true",
                      help="no progress bar and no list of the files written, only the table")  # fmt: skip
+    run.add_argument("--view", action="store_true", help="also write report.html, the run in a browser page")
     run.set_defaults(func=_run)
 
     compare = subparsers.add_parser(
@@ -85,6 +86,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     compare.add_argument("scenario", nargs="?", default=DEFAULT_SCENARIO, help=scenario_help)
     compare.add_argument("--json", action="store_true", help="print only one JSON object")
+    compare.add_argument("--view", type=Path, metavar="FILE.html", help="also write the comparison as a browser page")
     compare.set_defaults(func=_compare)
 
     scenarios = subparsers.add_parser("scenarios", help="list the built-in scenarios")
@@ -110,6 +112,10 @@ def _run(args: argparse.Namespace) -> int:
         result = simulate(scenario, args.form, progress=progress)
     # Files first: a closed stdout (`firedevs run | head`) must not cost the run its outputs.
     paths = write_outputs(result, out_dir)
+    if args.view:
+        from firedevs.view import write_report
+
+        paths.append(write_report(out_dir))
     print(format_table(result))
     print(f"\nwrote {len(paths)} files to {out_dir}" + ("" if args.quiet else ":"))
     if not args.quiet:
@@ -183,6 +189,10 @@ def _compare(args: argparse.Namespace) -> int:
             runs[form] = run_worker(source, form, directory)
     coupled, atomic = runs[Form.COUPLED], runs[Form.ATOMIC]
     agreement = compare_arrivals(coupled.arrival_time_s, atomic.arrival_time_s)
+    if args.view is not None:
+        from firedevs.view import write_compare_report
+
+        write_compare_report(args.view, scenario, coupled, atomic)
     report = {
         "scenario": scenario.name,
         "cells": scenario.cells,

@@ -146,6 +146,7 @@ def describe_output(name: str) -> str:
         maps.PERIMETERS_MAP_FILE: "map of the perimeters over the landscape",
         maps.BURNED_AREA_PLOT_FILE: "plot of the burned area over time",
         maps.SPREAD_GIF_FILE: "animation of the spread",
+        "report.html": "the run in one self-contained browser page (firedevs view)",
     }[name]
 
 
