@@ -15,7 +15,10 @@ event remains; every cell burns.
   ``simulate_s`` (median of ``--repeat`` processes); RSS growth = peak resident set after the run
   less the resident set before it (coarse: allocator and page granularity, and it reads 0 when the
   run never rose above the interpreter's earlier peak).
-- ``firedevs compare paper-60 --json`` (``--repeat`` times): the CLI's own time and memory ratios.
+- ``firedevs compare paper-60 --json`` (``--repeat`` times): the CLI's own time and memory ratios;
+- ``hold`` (used by ``benchmarks.paper`` for the largest grid a form holds): build, simulate a
+  short fire (``SHORT_FIRE_S``), peak resident set above the baseline taken after the imports and
+  the one-off compilation; no result arrays are made before the peak is read.
 
     python -m benchmarks.forest                  # 60, 200, 600, 3000 (atomic); ~5 minutes
     python -m benchmarks.forest --huge           # and the atomic form on 10,000 x 10,000 (~2 GB)
@@ -48,10 +51,15 @@ COUPLED_BIG = 600
 PRECISIONS = ("float64", "float32")
 # Needed for the 10,000 x 10,000 runs: ~2.1 GB traced (float64), plus interpreter and numba.
 HUGE_NEEDS_BYTES = 4 * 2**30
+# The short fire of a ``hold`` run: long enough that the front leaves the ignition cell, short
+# enough that a grid of 10^9 cells is held, not burnt (the paper's fire covers ~1 m in 60 s).
+SHORT_FIRE_S = 60.0
+KINDS = ("bytes", "time", "hold")
 
 
-def bench_scenario(rows: int) -> Any:
-    """The paper's fire (paper-60's physics) on a ``rows`` x ``rows`` grid, ignited at the centre."""
+def bench_scenario(rows: int, until_s: float | None = None) -> Any:
+    """The paper's fire (paper-60's physics) on a ``rows`` x ``rows`` grid, ignited at the centre,
+    run to its end (``until_s`` None) or to ``until_s``."""
     from firedevs.forest.scenario import BUILTIN_SCENARIOS, Grid, Ignition
 
     return replace(
@@ -60,7 +68,7 @@ def bench_scenario(rows: int) -> Any:
         grid=Grid(rows, rows, 1.0),
         ignitions=(Ignition(rows // 2, rows // 2, 0.0),),
         report_times_s=(),
-        until_s=None,
+        until_s=until_s,
     )
 
 
@@ -74,6 +82,56 @@ def _max_rss_bytes() -> int:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
 
 
+def _cpu_s() -> float:
+    usage = resource.getrusage(resource.RUSAGE_SELF)
+    return usage.ru_utime + usage.ru_stime
+
+
+def _threads() -> int:
+    with open("/proc/self/status", encoding="ascii") as handle:
+        for line in handle:
+            if line.startswith("Threads:"):
+                return int(line.split()[1])
+    return 0
+
+
+def _hold(form: Any, precision: Any, rows: int) -> dict[str, Any]:
+    """Build and simulate a short fire on ``rows`` x ``rows``; the peak RSS above the baseline."""
+    import gc
+
+    import numpy as np
+
+    from firedevs.devs import Simulator
+    from firedevs.forest.run import build_model
+    from firedevs.forest.scenario import Form
+
+    gc.collect()
+    rss_before = _rss_bytes()
+    # If the imports and the compilation peaked above what they now hold, ru_maxrss cannot see a
+    # model smaller than that difference: it is reported, so that a small grid's figure is read so.
+    peak_hidden_below = max(0, _max_rss_bytes() - rss_before)
+    started = time.perf_counter()
+    top, reader = build_model(bench_scenario(rows, SHORT_FIRE_S), form, precision)
+    simulator = Simulator(top)
+    built = time.perf_counter()
+    simulator.run(until=SHORT_FIRE_S)
+    finished = time.perf_counter()
+    peak_above = _max_rss_bytes() - rss_before
+    if form is Form.ATOMIC:
+        ignited = int(np.count_nonzero(reader.state.phase >= 2))  # type: ignore[union-attr]  # BURNING or ASH
+    else:
+        ignited = int(np.count_nonzero(~np.isnan(reader.arrival())))
+    return {
+        "peak_rss_above_baseline_bytes": peak_above,
+        "rss_bytes_per_cell": peak_above / (rows * rows),
+        "peak_hidden_below_bytes": peak_hidden_below,
+        "build_s": built - started,
+        "simulate_s": finished - built,
+        "ignited_cells": ignited,
+        "short_fire_s": SHORT_FIRE_S,
+    }
+
+
 def worker(kind: str, form_name: str, rows: int, precision_name: str) -> dict[str, Any]:
     from firedevs.devs import Simulator
     from firedevs.forest.cellspace import TimePrecision
@@ -84,8 +142,13 @@ def worker(kind: str, form_name: str, rows: int, precision_name: str) -> dict[st
     scenario = bench_scenario(rows)
     cells = rows * rows
     out: dict[str, Any] = {"kind": kind, "form": form_name, "precision": precision_name, "rows": rows, "cells": cells}
+    started = time.perf_counter()
     if form is Form.ATOMIC:
         warm_up()  # numba from its disk cache, outside every measurement (simulate does it too)
+    out["warm_up_s"] = time.perf_counter() - started
+    if kind == "hold":
+        out.update(_hold(form, precision, rows))
+        return out
     if kind == "bytes":
         started = time.perf_counter()
         model_bytes = measure_model_bytes(scenario, form, precision)
@@ -102,7 +165,9 @@ def worker(kind: str, form_name: str, rows: int, precision_name: str) -> dict[st
             )
         return out
     rss_before, max_rss_before = _rss_bytes(), _max_rss_bytes()
+    cpu_before = _cpu_s()
     result = simulate(scenario, form, precision=precision)
+    cpu_s = _cpu_s() - cpu_before
     max_rss_after = _max_rss_bytes()
     if result.ignited_cells != cells:
         raise BenchmarkError(f"{form_name} {rows}x{rows}: {result.ignited_cells} of {cells} cells ignited")
@@ -116,6 +181,8 @@ def worker(kind: str, form_name: str, rows: int, precision_name: str) -> dict[st
         rss_growth_bytes=max(0, max_rss_after - rss_before),
         rss_peak_raised=max_rss_after > max_rss_before,
         peak_rss_mib=max_rss_after / 2**20,
+        cpu_percent=100.0 * cpu_s / result.wall_s,
+        threads=_threads(),
     )
     return out
 
@@ -158,14 +225,18 @@ def breakdown(rows: int, top: int = 16) -> str:
 
 
 # -- the driver --------------------------------------------------------------------------------
-def _one(kind: str, form: str, rows: int, precision: str, timeout: float) -> dict[str, Any]:
+def measure_one(kind: str, form: str, rows: int, precision: str, timeout: float) -> dict[str, Any]:
+    """One measurement (``bytes``, ``time`` or ``hold``) in a fresh interpreter; progress on stderr."""
     started = time.perf_counter()
     result = run_worker(MODULE, ["--one", kind, form, str(rows), precision], timeout=timeout)
     result["process_s"] = time.perf_counter() - started
+    figure = {
+        "bytes": lambda: f"{result['bytes_per_cell']:9.1f} B/cell",
+        "time": lambda: f"{result['ignitions_per_s']:12,.0f} ign/s",
+        "hold": lambda: f"{result['rss_bytes_per_cell']:9.1f} RSS B/cell",
+    }[kind]()
     print(
-        f"  {kind:<5} {form:<7} {precision:<7} {rows:>6} x {rows:<6} "
-        + (f"{result['bytes_per_cell']:9.1f} B/cell" if kind == "bytes" else f"{result['ignitions_per_s']:12,.0f} ign/s")
-        + f"  ({result['process_s']:.1f} s)",
+        f"  {kind:<5} {form:<7} {precision:<7} {rows:>6} x {rows:<6} {figure}  ({result['process_s']:.1f} s)",
         file=sys.stderr,
         flush=True,
     )
@@ -232,9 +303,9 @@ def measure_all(huge: bool, coupled_big: bool, repeat: int) -> dict[str, Any]:
     configs += [("coupled", rows, "float64") for rows in coupled_sizes]
     for form, rows, precision in configs:
         timeout = 3600.0 if rows >= COUPLED_BIG and form == "coupled" else 1800.0
-        results.append(_one("bytes", form, rows, precision, timeout))
+        results.append(measure_one("bytes", form, rows, precision, timeout))
         for _ in range(repeat):
-            results.append(_one("time", form, rows, precision, timeout))
+            results.append(measure_one("time", form, rows, precision, timeout))
     estimate = None if coupled_big else _estimate_coupled_big(results)
     if estimate is not None:
         notes.append(
@@ -339,7 +410,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     if args.one:
         kind, form, rows, precision = args.one
-        if kind not in ("bytes", "time") or form not in ("atomic", "coupled") or precision not in PRECISIONS:
+        if kind not in KINDS or form not in ("atomic", "coupled") or precision not in PRECISIONS:
             parser.error(f"unknown measurement {args.one}")
         print(json.dumps(worker(kind, form, int(rows), precision)))
         return 0

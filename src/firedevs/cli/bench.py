@@ -32,6 +32,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     front.add_argument("--baseline", type=Path, help="a checkout of older code (with its .venv) to run the "
                        "uniform case with too")  # fmt: skip
     front.set_defaults(func=_front)
+    register_paper_benchmarks(kinds)
 
 
 def _front(args: argparse.Namespace) -> int:
@@ -92,3 +93,42 @@ def _devstone(args: argparse.Namespace) -> int:
         print("firedevs: error: the counts differ from DEVStone's closed forms", file=sys.stderr)
         return 1
     return 0
+
+
+# -- the spec's section 5 and its peers (benchmarks/paper.py, peers.py, scale.py) ----------------
+def register_paper_benchmarks(kinds: argparse._SubParsersAction) -> None:
+    """`bench paper`, `bench peers` and `bench scale`: each runs its module of the checkout's benchmarks/."""
+    paper = kinds.add_parser("paper", help="the spec's Tables 1 and 2: both forms on 60 x 60 and 600 x 600, the "
+                             "largest grid each holds (needs a source checkout: benchmarks/paper.py)")  # fmt: skip
+    paper.add_argument("--quick", action="store_true", help="under 3 minutes: the maxima extrapolated from the "
+                       "measured bytes per cell, the coupled form's larger grid 200 x 200")  # fmt: skip
+    paper.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+    paper.add_argument("--memory-budget-gib", type=float, default=20.0,
+                       help="RSS budget for the largest grids (default 20)")  # fmt: skip
+    paper.set_defaults(func=_paper)
+
+
+def _checkout_root(module_file: str) -> Path | None:
+    # The benchmarks live beside the package, in the checkout's benchmarks/, and run each case in a
+    # fresh interpreter; a package installed without its checkout has none to run.
+    root = Path(__file__).resolve().parents[3]
+    return root if (root / "benchmarks" / module_file).is_file() else None
+
+
+def _run_benchmark(module: str, arguments: list[str]) -> int:
+    root = _checkout_root(f"{module}.py")
+    if root is None:
+        print(f"firedevs: error: this benchmark needs a source checkout with benchmarks/{module}.py",
+              file=sys.stderr)  # fmt: skip
+        return 2
+    return subprocess.run([sys.executable, "-m", f"benchmarks.{module}", *arguments], cwd=root, check=False).returncode
+
+
+def _paper(args: argparse.Namespace) -> int:
+    if not args.memory_budget_gib > 0:
+        print(f"firedevs: error: --memory-budget-gib: expected a positive number, got {args.memory_budget_gib}",
+              file=sys.stderr)  # fmt: skip
+        return 2
+    arguments = ["--memory-budget-gib", repr(args.memory_budget_gib)]
+    arguments += ["--quick"] * args.quick + ["--json"] * args.json
+    return _run_benchmark("paper", arguments)
