@@ -106,6 +106,18 @@ def register_paper_benchmarks(kinds: argparse._SubParsersAction) -> None:
     paper.add_argument("--memory-budget-gib", type=float, default=20.0,
                        help="RSS budget for the largest grids (default 20)")  # fmt: skip
     paper.set_defaults(func=_paper)
+    peers = kinds.add_parser("peers", help="the same fire on xDEVS, pyretechnics and both firedevs forms "
+                             "(the peers come with .[bench]; needs benchmarks/peers.py)")  # fmt: skip
+    peers.add_argument("--rows", type=int, default=60, help="side of the square grid (default 60)")
+    peers.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+    peers.set_defaults(func=_peers)
+    scale = kinds.add_parser("scale", help="the atomic form on 10^4 to 10^8 cells, uniform and heterogeneous "
+                             "(needs benchmarks/scale.py)")  # fmt: skip
+    scale.add_argument("--max-cells", type=int, default=10**8, help="largest grid, cells (default 10^8)")
+    scale.add_argument("--billion", action="store_true", help="also 10^9 cells with float32 times, if memory allows")
+    scale.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+    scale.add_argument("--plot", type=Path, metavar="FILE.png", help="write a log-log plot of time and memory")
+    scale.set_defaults(func=_scale)
 
 
 def _checkout_root(module_file: str) -> Path | None:
@@ -132,3 +144,23 @@ def _paper(args: argparse.Namespace) -> int:
     arguments = ["--memory-budget-gib", repr(args.memory_budget_gib)]
     arguments += ["--quick"] * args.quick + ["--json"] * args.json
     return _run_benchmark("paper", arguments)
+
+
+def _peers(args: argparse.Namespace) -> int:
+    if args.rows < 3:
+        print(f"firedevs: error: --rows: expected at least 3, got {args.rows}", file=sys.stderr)
+        return 2
+    return _run_benchmark("peers", ["--rows", str(args.rows)] + ["--json"] * args.json)
+
+
+def _scale(args: argparse.Namespace) -> int:
+    if args.max_cells < 10**4:
+        print(f"firedevs: error: --max-cells: expected at least 10000, got {args.max_cells}", file=sys.stderr)
+        return 2
+    if args.plot is not None and args.plot.suffix.lower() != ".png":
+        print(f"firedevs: error: --plot: expected a .png file, got {args.plot}", file=sys.stderr)
+        return 2
+    arguments = ["--max-cells", str(args.max_cells)] + ["--billion"] * args.billion + ["--json"] * args.json
+    if args.plot is not None:
+        arguments += ["--plot", str(args.plot.resolve())]
+    return _run_benchmark("scale", arguments)
