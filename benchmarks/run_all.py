@@ -1,4 +1,5 @@
-"""Run every benchmark in turn (``make bench``): about 9 minutes on 2 cores.
+"""Run every benchmark in turn (``make bench``): about 9 minutes on 2 cores before paper, peers and scale
+(an hour or more with them).
 
 Each benchmark runs as ``python -m benchmarks.<name>`` from the repository root, so this file
 may be run as a script.
@@ -19,6 +20,11 @@ COMMANDS = (
     ["benchmarks.fan_in"],
     ["benchmarks.forest"],
     ["benchmarks.paper_validation"],
+    # The spec's section 5 and its peers (firedevs bench paper / peers / scale); paper's maxima need
+    # 20 GiB free and take the better part of an hour, scale's 10^8 cells a few minutes per case.
+    ["benchmarks.paper"],
+    ["benchmarks.peers"],
+    ["benchmarks.scale", "--billion", "--plot", "docs/img/scale.png"],
 )
 
 
