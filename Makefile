@@ -18,8 +18,16 @@ run: $(BIN)/.installed
 test: $(BIN)/.installed
 	$(BIN)/python -m pytest -m 'not slow' -q
 
-bench: $(BIN)/.installed
-	$(BIN)/python benchmarks/run_all.py
+# The benchmarks run with the peers (pyretechnics pins an older numpy) in a venv of their own.
+BENCH_VENV := .venv-bench
+$(BENCH_VENV)/bin/.installed: pyproject.toml
+	$(PYTHON) -m venv $(BENCH_VENV)
+	$(BENCH_VENV)/bin/pip install --quiet --upgrade pip
+	$(BENCH_VENV)/bin/pip install --quiet -e '.[bench,peers]'
+	touch $@
+
+bench: $(BENCH_VENV)/bin/.installed
+	$(BENCH_VENV)/bin/python benchmarks/run_all.py
 
 clean:
-	rm -rf $(VENV) build src/*.egg-info
+	rm -rf $(VENV) $(BENCH_VENV) build src/*.egg-info

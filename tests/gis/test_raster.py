@@ -354,8 +354,9 @@ def test_lcp_units_from_its_header(tmp_path: Path) -> None:
     np.testing.assert_array_equal(landscape.aspect_deg[0], [0, 90, 270])
     assert landscape.aspect_deg[1, 0] == 0  # no fuel there: its aspect is set to 0
     np.testing.assert_array_equal(landscape.aspect_deg[1, 1:], [45, 90])
-    # 1000 ft is 304.8 m; float32 keeps 7 digits.
-    np.testing.assert_allclose(landscape.elevation_m, 304.8, rtol=1e-7)
+    # 1000 ft is 304.8 m, held in float32: one float32 ulp (2^-23 relative) of rounding, whatever the order
+    # of the multiplication numpy picks (numpy 1.26 and 2.x round it differently).
+    np.testing.assert_allclose(landscape.elevation_m, 304.8, rtol=2.0**-23)
     np.testing.assert_array_equal(landscape.fuel, [[1, 2, 3], [NO_FUEL, 101, 99]])
     assert landscape.georef.crs_wkt is None and landscape.cell_size_m == 30.0
 

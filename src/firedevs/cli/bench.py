@@ -107,7 +107,7 @@ def register_paper_benchmarks(kinds: argparse._SubParsersAction) -> None:
                        help="RSS budget for the largest grids (default 20)")  # fmt: skip
     paper.set_defaults(func=_paper)
     peers = kinds.add_parser("peers", help="the same fire on xDEVS, pyretechnics and both firedevs forms "
-                             "(the peers come with .[bench]; needs benchmarks/peers.py)")  # fmt: skip
+                             "(the peers come with .[bench,peers]; needs benchmarks/peers.py)")  # fmt: skip
     peers.add_argument("--rows", type=int, default=60, help="side of the square grid (default 60)")
     peers.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     peers.set_defaults(func=_peers)

@@ -238,7 +238,8 @@ def bound_water_diffusivity_cm2_h(
     latent = latent_heat_cal_mol(tk)
     vapour_specific_heat_cal_mol_k = 7.22 + 0.002374 * tk + 2.67e-07 * tk * tk
     vapour_diffusivity_cm2_h = (
-        0.22 * 3600.0 * (SEA_LEVEL_PRESSURE_CAL_CM3 / BAROMETRIC_PRESSURE_CAL_CM3) * (tk / 273.2) ** 1.75
+        0.22 * units.S_PER_H * (SEA_LEVEL_PRESSURE_CAL_CM3 / BAROMETRIC_PRESSURE_CAL_CM3)
+        * (tk / NELSON_KELVIN_OFFSET) ** 1.75
     )
     saturation = saturation_vapour_pressure_cal_cm3(tk)
     c1, c2 = isotherm_coefficients(temperature_c)
@@ -263,7 +264,7 @@ def bound_water_diffusivity_cm2_h(
         WATER_MOLAR_MASS_G_MOL * HINDERED_VAPOUR_DIFFUSION * (1.0 - cell_wall_fraction) * vapour_diffusivity_cm2_h
         * saturation * humidity_per_moisture / (stick.density_g_cm3 * GAS_CONSTANT_CAL_MOL_K * tk)
     )  # fmt: skip
-    wall_part = 3600.0 * 0.0985 * tortuosity * whole_wood_factor * math.exp(
+    wall_part = units.S_PER_H * 0.0985 * tortuosity * whole_wood_factor * math.exp(
         -activation_cal_mol / (GAS_CONSTANT_CAL_MOL_K * tk)
     )
     return vapour_part + wall_part
@@ -365,15 +366,15 @@ def sun_position_deg(solar_time: datetime, latitude_deg: float) -> tuple[float, 
     declination = math.atan2(z, rho)
     right_ascension_h = (24.0 / math.pi) * math.atan(y / (x + rho)) % 24.0
     midnight = solar_time.replace(hour=0, minute=0, second=0, microsecond=0)
-    universal_h = (solar_time - midnight).total_seconds() / 3600.0
+    universal_h = (solar_time - midnight).total_seconds() / units.S_PER_H
     midnight_centuries = (midnight - datetime(2000, 1, 1, 12)).total_seconds() / 86400.0 / 36525.0
     sidereal_h = (
         6.697374558 + 1.0027379093 * universal_h
         + (8640184.812866 + (0.093104 - 6.2e-6 * midnight_centuries) * midnight_centuries)
-        * midnight_centuries / 3600.0
+        * midnight_centuries / units.S_PER_H
     ) % 24.0  # fmt: skip
-    hour_angle = math.radians(15.0 * (sidereal_h - right_ascension_h))
-    latitude = math.radians(latitude_deg)
+    hour_angle = float(units.deg_to_rad(15.0 * (sidereal_h - right_ascension_h)))
+    latitude = float(units.deg_to_rad(latitude_deg))
     sin_altitude = math.sin(latitude) * math.sin(declination) + math.cos(latitude) * math.cos(
         declination
     ) * math.cos(hour_angle)
@@ -381,7 +382,7 @@ def sun_position_deg(solar_time: datetime, latitude_deg: float) -> tuple[float, 
     azimuth = math.atan2(
         math.sin(hour_angle), math.cos(hour_angle) * math.sin(latitude) - math.tan(declination) * math.cos(latitude)
     )
-    return math.degrees(altitude), (math.degrees(azimuth) + 180.0) % 360.0
+    return float(units.rad_to_deg(altitude)), (float(units.rad_to_deg(azimuth)) + 180.0) % 360.0
 
 
 def solar_radiation_w_m2(solar_time: datetime, cloud_cover: float, site: MoistureSite) -> float:
@@ -392,9 +393,9 @@ def solar_radiation_w_m2(solar_time: datetime, cloud_cover: float, site: Moistur
     altitude_deg, azimuth_deg = sun_position_deg(solar_time, site.latitude_deg)
     if altitude_deg <= 0.0:
         return 0.0
-    altitude, slope = math.radians(altitude_deg), math.radians(site.slope_deg)
+    altitude, slope = float(units.deg_to_rad(altitude_deg)), float(units.deg_to_rad(site.slope_deg))
     incidence_cos = math.cos(slope) * math.sin(altitude) + math.sin(slope) * math.cos(altitude) * math.cos(
-        math.radians(azimuth_deg - site.aspect_deg)
+        float(units.deg_to_rad(azimuth_deg - site.aspect_deg))
     )
     if incidence_cos <= 0.0:
         return 0.0
@@ -451,7 +452,7 @@ class _NelsonStickModel:
         )
         cavity_radius_cm = 0.5 * CELL_CAVITY_WIDTH_RATIO * CELL_CAVITY_DIAMETER_CM
         self.capillary_factor = (
-            3600.0 * math.pi * SURFACE_TENSION_DYN_CM * cavity_radius_cm**2
+            units.S_PER_H * math.pi * SURFACE_TENSION_DYN_CM * cavity_radius_cm**2
             / (16.0 * s.radius_cm**2 * s.length_cm * s.density_g_cm3)
         )  # fmt: skip
         self.free_water_factor = SURFACE_TENSION_DYN_CM / (

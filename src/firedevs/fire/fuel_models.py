@@ -177,15 +177,27 @@ FUEL_MODELS: dict[int, FuelModel] = {
 """Every standard fuel model by its numeric code, in ascending code order."""
 
 
+def known_fuel_codes() -> str:
+    """The standard codes as runs of consecutive codes: '1-13, 91-99, 101-109, 121-124, ...'."""
+    runs: list[list[int]] = []
+    for code in sorted(FUEL_MODELS):
+        if runs and code == runs[-1][-1] + 1:
+            runs[-1].append(code)
+        else:
+            runs.append([code])
+    return ", ".join(f"{run[0]}-{run[-1]}" if len(run) > 1 else str(run[0]) for run in runs)
+
+
 def get_fuel_model(code: int) -> FuelModel:
-    """The standard fuel model with this numeric code (1-13, 91-99, 101-204)."""
+    """The standard fuel model with this numeric code (Anderson 1-13, nonburnable 91-99, Scott and Burgan 101-204)."""
     try:
         if isinstance(code, bool) or int(code) != code:
             raise ValueError(code)
         return FUEL_MODELS[int(code)]
     except (KeyError, ValueError, TypeError, OverflowError):
-        known = "1-13 (Anderson), 91-99 (nonburnable), 101-204 (Scott and Burgan)"
-        raise UnknownFuelModelError("fuel", f"no fuel model has code {code!r}; known codes are {known}") from None
+        raise UnknownFuelModelError(
+            "fuel", f"no fuel model has code {code!r}; known codes are {known_fuel_codes()}"
+        ) from None
 
 
 def find_fuel_model(name: str) -> FuelModel:

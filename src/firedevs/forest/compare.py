@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from firedevs import units
 from firedevs.errors import InvalidInputError
 from firedevs.gis import AsciiGrid, GeoReference
 
@@ -52,11 +53,11 @@ def hourly_agreement(
 ) -> list[HourAgreement]:
     """The agreement at each of `times_s` of our arrival times (s, NaN unburned) with FARSITE's (minutes)."""
     _same_grid(georef, arrival_s.shape, farsite)
-    ours_min = arrival_s / 60.0
+    ours_min = arrival_s / units.S_PER_MIN
     theirs_min = farsite.values
     rows = []
     for time_s in times_s:
-        minutes = time_s / 60.0
+        minutes = time_s / units.S_PER_MIN
         ours = ours_min <= minutes  # NaN compares False: unburned
         theirs = theirs_min <= minutes
         both = ours & theirs

@@ -24,6 +24,7 @@ from rasterio.transform import Affine
 from firedevs import units
 from firedevs.errors import DataFileError, InvalidInputError
 from firedevs.fire import FUEL_MODELS
+from firedevs.fire.fuel_models import known_fuel_codes
 from firedevs.gis._landscape import NO_FUEL, GeoReference, Landscape, LandscapeSource, SlopeUnits
 
 _MAX_SLOPE_DEG = 90.0
@@ -82,7 +83,9 @@ def _read_band(path: Path, layer: str, band: int | None = None) -> _Layer:
                 nodata_value = dataset.nodatavals[band - 1]
                 transform, crs = dataset.transform, dataset.crs
     except RasterioError as error:
-        raise DataFileError(f"{where}: cannot read it as a raster: {error}") from None
+        # GDAL's own reason is often on the chained error ("Read failed. See previous exception").
+        reason = f"{error}: {error.__cause__}" if error.__cause__ is not None else str(error)
+        raise DataFileError(f"{where}: cannot read it as a raster (truncated or corrupt?): {reason}") from None
     _check_transform(where, transform, crs)
     if nodata_value is None:
         nodata = np.zeros(values.shape, dtype=bool)
@@ -171,7 +174,7 @@ def _fuel_codes(layer: _Layer, nodata: np.ndarray) -> np.ndarray:
         codes = np.unique(values[unknown])
         listed = ", ".join(str(code) for code in codes[:10]) + (", ..." if codes.size > 10 else "")
         raise DataFileError(f"{where}: {_count_and_first(unknown, layer.transform)} not a fuel model (codes "
-                            f"{listed}; known: 1-13, 91-99, 101-204 as in firedevs.fire.FUEL_MODELS)")  # fmt: skip
+                            f"{listed}; known: {known_fuel_codes()})")  # fmt: skip
     # A code of NO_FUEL (-1) must fit: uint8 and uint16 layers widen to the smallest signed type that holds them.
     fuel = values.astype(np.result_type(values.dtype, np.int8), copy=False)
     fuel[nodata] = NO_FUEL
