@@ -15,7 +15,9 @@ north), one ignition at the centre at t = 0, run until no event remains.
 Each case runs in a fresh interpreter (``--one CASE SIDE``): numba's first call (loading the
 compiled front from its disk cache, or compiling it) is timed apart (``compile_s``), as are the
 landscape's synthesis (``landscape_s``) and the model's build (``build_s``: site classes, rates
-tables, per-cell arrays). Ignitions per second = cells ignited / ``simulate_s``.
+tables, per-cell arrays). Ignitions per second = cells ignited / ``simulate_s``; on a shared
+machine ``ignitions_per_cpu_s`` (over the process's CPU time while it simulates) is the steadier
+figure, since other processes' load stretches the wall time but not the CPU time.
 ``bytes_per_cell`` is the model's own state (``CellSpaceState.model_nbytes``: arrival times and
 phase, the front at its largest capacity, the delays of the weather in force) over the cells;
 the class index (the model's landscape layer), the scenario's layers and the Rothermel model's
@@ -123,9 +125,10 @@ def worker(case: str, side: int) -> dict[str, Any]:
     started = time.perf_counter()
     top, reader = build_model(scenario, Form.ATOMIC)
     build_s = time.perf_counter() - started
-    started = time.perf_counter()
+    started, cpu_started = time.perf_counter(), time.process_time()
     Simulator(top).run()
     simulate_s = time.perf_counter() - started
+    simulate_cpu_s = time.process_time() - cpu_started
     state = reader.state  # type: ignore[union-attr]
     cells = side * side
     ignited = int(state.counters[1])
@@ -145,6 +148,8 @@ def worker(case: str, side: int) -> dict[str, Any]:
         "simulate_s": simulate_s,
         "ignited_cells": ignited,
         "ignitions_per_s": ignited / simulate_s,
+        "simulate_cpu_s": simulate_cpu_s,
+        "ignitions_per_cpu_s": ignited / simulate_cpu_s,
         "bytes_per_cell": state.model_nbytes() / cells,
         "per_cell_state_bytes_per_cell": per_cell / cells,
         "front_bytes": front,
@@ -191,20 +196,21 @@ def measure(cells: Sequence[int], baseline: Path | None) -> dict[str, Any]:
 
 
 def format_report(measured: dict[str, Any]) -> str:
-    header = ["cells", "case", "M ign/s", "B/cell state", "B/cell class idx", "classes", "largest front",
+    header = ["cells", "case", "M ign/s", "M ign/CPU s", "B/cell state", "B/cell class idx", "classes", "largest front",
               "compile s", "build s", "simulate s", "peak RSS MiB"]  # fmt: skip
     rows = []
     for entry in measured["by_cells"].values():
         for case in CASES:
             run = entry[case]
-            rows.append([f"{run['cells']:,}", case, f"{run['ignitions_per_s'] / 1e6:.2f}", f"{run['bytes_per_cell']:.3f}",
+            rows.append([f"{run['cells']:,}", case, f"{run['ignitions_per_s'] / 1e6:.2f}",
+                         f"{run['ignitions_per_cpu_s'] / 1e6:.2f}", f"{run['bytes_per_cell']:.3f}",
                          f"{run['class_index_bytes_per_cell']:.0f}", run["site_classes"],
                          f"{run['largest_front_cells']:,}", f"{run['compile_s']:.2f}", f"{run['build_s']:.1f}",
                          f"{run['simulate_s']:.1f}", f"{run['peak_rss_mib']:.0f}"])  # fmt: skip
         if "baseline_uniform" in entry:
             base = entry["baseline_uniform"]
             rows.append([f"{base['cells']:,}", f"uniform @ {base['commit']}", f"{base['ignitions_per_s'] / 1e6:.2f}",
-                         "", "", "", "", "", "", f"{base['simulate_s']:.1f}", ""])  # fmt: skip
+                         "", "", "", "", "", "", "", f"{base['simulate_s']:.1f}", ""])  # fmt: skip
     return machine_line(measured["machine"]) + "\n" + format_table(header, rows)
 
 

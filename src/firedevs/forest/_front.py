@@ -23,8 +23,11 @@ or before t (``messages_sent``). A neighbour once ignited is never unburned agai
 decided now stays right. A cell with no useful message left *smoulders*: it leaves the heap for an
 unordered list, still burning, and turns to Ash at its last departure, which ``settle`` applies
 when the time is known to have passed it (a map, the end, or a full list); the model's end time
-counts these transitions too (``end_time_s`` in ``cellspace.py``). So a cell costs about two heap
-events, not eight.
+counts these transitions too (``end_time_s`` in ``cellspace.py``). So a cell costs fewer than eight
+heap events: 2.7 per ignition on the uniform benchmark, 4.9 on the 53-fuel patchwork (measured,
+docs/performance.md), where most events find that their target was ignited meanwhile by a faster
+neighbour and only re-key the cell. Such an event cannot be removed without finding the heap
+entries of a newly ignited cell's burning neighbours, that is a heap position per cell.
 
 A departure is ``t_ref + distance / rate`` as in ``spread.py``, operation for operation: for a cell
 ignited under the weather in force, ``t_ref`` is its ignition and ``distance / rate`` the class's
