@@ -19,7 +19,7 @@ tables, per-cell arrays). Ignitions per second = cells ignited / ``simulate_s``;
 machine ``ignitions_per_cpu_s`` (over the process's CPU time while it simulates) is the steadier
 figure, since other processes' load stretches the wall time but not the CPU time.
 ``bytes_per_cell`` is the model's own state (``CellSpaceState.model_nbytes``: arrival times and
-phase, the front at its largest capacity, the delays of the weather in force) over the cells;
+phase, the front at its largest capacity) over the cells;
 the class index (the model's landscape layer), the scenario's layers and the Rothermel model's
 rates table are reported apart.
 
@@ -136,7 +136,7 @@ def worker(case: str, side: int) -> dict[str, Any]:
         raise BenchmarkError(f"{case} {side}x{side}: {ignited} of {cells} cells ignited")
     rates = state.landscape_rates
     per_cell = state.arrival.nbytes + state.phase.nbytes
-    delays, _, kept_distances, kept_done = state.tables
+    kept_distances, kept_done = state.tables[2:]
     front = sum(array.nbytes for array in (*state.heap, *state.smoulder, kept_distances, kept_done))
     return {
         "case": case,
@@ -153,7 +153,6 @@ def worker(case: str, side: int) -> dict[str, Any]:
         "bytes_per_cell": state.model_nbytes() / cells,
         "per_cell_state_bytes_per_cell": per_cell / cells,
         "front_bytes": front,
-        "delays_in_force_bytes": delays.nbytes,
         "class_index_bytes_per_cell": _layer_bytes(state.classes) / cells,
         "landscape_layers_bytes_per_cell": sum(_layer_bytes(layer) for layer in
                                                (landscape.fuel, landscape.slope, landscape.aspect_deg)) / cells,

@@ -2,8 +2,7 @@
 
 Per cell the model keeps its arrival time (float64, or float32) and one byte of phase
 (``UNBURNED``, ``NONFLAMMABLE``, ``BURNING``, ``ASH``), beside the landscape's class index
-(``rates.py``), which gives the row of the cell's rates and delays in the tables of the weather in
-force.
+(``rates.py``), which gives the row of the cell's rates in the table of the weather in force.
 
 The front is a 4-ary min-heap over burning cells, one entry per cell, keyed by the time of the
 cell's next *useful* message: its earliest departure, after the current time, toward a neighbour
@@ -80,12 +79,14 @@ _INLINE = {"cache": True, "inline": "always", "_nrt": False}
 @njit(**_INLINE)
 def _departure(i, k, t_ref, aux, tables):
     """When the message of a cell of class ``k`` toward direction ``i`` leaves (spec eqs. 4 and 5)."""
-    delays, rates, aux_val, aux_done = tables
+    distances, rates, aux_val, aux_done = tables
+    rate = rates[k, i]
     if aux < 0:
-        return t_ref + delays[k, i]
+        # The delay d_i / R_i (spec eq. 4) divided here rather than read from a table of the
+        # quotients: the same float64 division, 64 bytes per site class fewer, no slower (measured).
+        return t_ref + distances[i] / rate if rate > 0.0 else np.inf
     if aux_done[aux] >> i & 1:
         return aux_val[aux, i]
-    rate = rates[k, i]
     return t_ref + aux_val[aux, i] / rate if rate > 0.0 else np.inf
 
 

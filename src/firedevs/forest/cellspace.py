@@ -53,9 +53,9 @@ class CellSpaceState:
         self.classes = landscape_rates.classes
         count = max(landscape_rates.class_count, 1)
         self.weather_index = -1
-        # (delays, rates, distances kept at the last change, their done bits): no spread until the
-        # Rothermel model's first table comes.
-        self.tables = (np.full((count, 8), np.inf), np.zeros((count, 8)), np.zeros((0, 8)), np.zeros(0, np.uint8))
+        # (the 8 neighbour distances, rates, distances kept at the last change, their done bits): no
+        # spread until the Rothermel model's first table comes.
+        self.tables = (landscape_rates.distances_m, np.zeros((count, 8)), np.zeros((0, 8)), np.zeros(0, np.uint8))
         self.arrival = np.full(rows * cols, np.nan, dtype=np.dtype(precision.value))
         self.phase = np.zeros(rows * cols, dtype=np.uint8)
         self.phase[landscape_rates.nonflammable()] = _front.NONFLAMMABLE
@@ -121,10 +121,10 @@ class CellSpaceState:
         table = self.landscape_rates
         burning = self.burning
         if table.class_count:
-            delays, rates = table.delays_s(weather_index), table.rates_mps[weather_index]
+            rates = table.rates_mps[weather_index]
         else:
-            delays, rates = self.tables[0], self.tables[1]
-        new_tables = (delays, rates, np.empty((burning, 8)), np.zeros(burning, dtype=np.uint8))
+            rates = self.tables[1]
+        new_tables = (table.distances_m, rates, np.empty((burning, 8)), np.zeros(burning, dtype=np.uint8))
         capacity = max(self.heap[0].shape[0], self.smoulder[0].shape[0], burning + 16)
         heap, smoulder = _entries(capacity), _entries(capacity)
         _front.change_rates(time_s, table.distances_m, self.tables, new_tables, self.rows, self.cols, self.phase,
@@ -157,10 +157,11 @@ class CellSpaceState:
         return int(self.counters[_front.LARGEST])
 
     def model_nbytes(self) -> int:
-        """Bytes of the arrays the state owns: per-cell arrival and phase, the front, the delays of
-        the weather in force. Not the class index (the landscape's layer as the model reads it) nor
-        the rates, a view of the landscape's table, which the Rothermel model holds."""
-        arrays = [self.arrival, self.phase, *self.tables, *self.heap, *self.smoulder, self.counters, self.marks]
+        """Bytes of the arrays the state owns: per-cell arrival and phase, the front (with the
+        distances kept at a weather change). Not the class index (the landscape's layer as the
+        model reads it) nor the rates, a view of the landscape's table, which the Rothermel model
+        holds; the front divides each distance by its rate when it needs a departure."""
+        arrays = [self.arrival, self.phase, *self.tables[2:], *self.heap, *self.smoulder, self.counters, self.marks]
         return sum(array.nbytes for array in arrays if array.base is None)
 
 

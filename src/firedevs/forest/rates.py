@@ -75,12 +75,6 @@ class LandscapeRates:
     def class_count(self) -> int:
         return int(self.fuel_code.shape[0])
 
-    def delays_s(self, weather_index: int) -> np.ndarray:
-        """(classes, 8) times d_i / R_i to reach each neighbour's centre (spec eq. 4); inf where R_i = 0."""
-        rates = self.rates_mps[weather_index]
-        with np.errstate(divide="ignore"):
-            return np.where(rates > 0.0, self.distances_m / np.where(rates > 0.0, rates, 1.0), np.inf)
-
     def nonflammable(self) -> np.ndarray:
         """Flat boolean array: True for the nonflammable cells."""
         if self.classes.strides == (0,):
