@@ -2,8 +2,7 @@
 
 Per cell the model keeps its arrival time (float64, or float32) and one byte of phase
 (``UNBURNED``, ``NONFLAMMABLE``, ``BURNING``, ``ASH``), beside the landscape's class index
-(``rates.py``), which gives the row of the cell's rates and delays in the tables of the weather in
-force.
+(``rates.py``), which gives the row of the cell's rates in the table of the weather in force.
 
 The front is a 4-ary min-heap over burning cells, one entry per cell, keyed by the time of the
 cell's next *useful* message: its earliest departure, after the current time, toward a neighbour
@@ -23,8 +22,11 @@ or before t (``messages_sent``). A neighbour once ignited is never unburned agai
 decided now stays right. A cell with no useful message left *smoulders*: it leaves the heap for an
 unordered list, still burning, and turns to Ash at its last departure, which ``settle`` applies
 when the time is known to have passed it (a map, the end, or a full list); the model's end time
-counts these transitions too (``end_time_s`` in ``cellspace.py``). So a cell costs about two heap
-events, not eight.
+counts these transitions too (``end_time_s`` in ``cellspace.py``). So a cell costs fewer than eight
+heap events: 2.7 per ignition on the uniform benchmark, 4.9 on the 53-fuel patchwork (measured,
+docs/performance.md), where most events find that their target was ignited meanwhile by a faster
+neighbour and only re-key the cell. Such an event cannot be removed without finding the heap
+entries of a newly ignited cell's burning neighbours, that is a heap position per cell.
 
 A departure is ``t_ref + distance / rate`` as in ``spread.py``, operation for operation: for a cell
 ignited under the weather in force, ``t_ref`` is its ignition and ``distance / rate`` the class's
@@ -77,12 +79,14 @@ _INLINE = {"cache": True, "inline": "always", "_nrt": False}
 @njit(**_INLINE)
 def _departure(i, k, t_ref, aux, tables):
     """When the message of a cell of class ``k`` toward direction ``i`` leaves (spec eqs. 4 and 5)."""
-    delays, rates, aux_val, aux_done = tables
+    distances, rates, aux_val, aux_done = tables
+    rate = rates[k, i]
     if aux < 0:
-        return t_ref + delays[k, i]
+        # The delay d_i / R_i (spec eq. 4) divided here rather than read from a table of the
+        # quotients: the same float64 division, 64 bytes per site class fewer, no slower (measured).
+        return t_ref + distances[i] / rate if rate > 0.0 else np.inf
     if aux_done[aux] >> i & 1:
         return aux_val[aux, i]
-    rate = rates[k, i]
     return t_ref + aux_val[aux, i] / rate if rate > 0.0 else np.inf
 
 
