@@ -33,15 +33,18 @@ was applied to a copy of closure.py, the tests run, seen to fail, and the change
    ``delta_ext`` with ``e`` (reading its own ``time_last``, which no simulator sets) instead of
    ``_step`` with the outer closed model's times [checked].
 
-In test_closure.py, the regression tests catch delivering an empty bag as an event [checked] and
+Delivering an empty bag as an event inside the closed model is caught here too (both properties
+above fail: checked), and in test_closure.py the regression tests catch it [checked] and
 keeping a guessed input time uncorrected [checked] (``..._rounding_tie_is_corrected``).
 Not caught, and equivalent here: ``ta`` as ``next - clock`` instead of ``time_until(clock, next)``.
 Both land ``clock + ta`` on ``next`` whenever a float sum can; where none can, the first lands one
 ulp early, ``time_until`` one ulp late, both within the tolerance. ``time_until`` is kept so that the
 simulator never runs ahead of a component (an early landing could make an elapsed time negative).
 
-Empty bags are not generated here: until the simulator's own fix, the hierarchy (the oracle) still
-treats an empty bag as an event. ``test_closure.py`` checks them against Parallel DEVS directly.
+Components with two or more output ports also output empty bags (on every other transition): an empty
+bag is no event in Parallel DEVS, for the hierarchy's simulator and for the closure alike, and a closure
+that delivered one would give its receivers an extra external or confluent transition (``len(x)`` enters
+their state). ``test_closure.py`` checks them against Parallel DEVS directly too.
 """
 
 from __future__ import annotations
@@ -131,7 +134,11 @@ class RuleAtomic(Atomic):
         if not self._out_ports:
             return {}
         fired, phase, received, _ = s
-        return {self._out_ports[phase % len(self._out_ports)]: [(fired + received) % 7]}
+        ports = self._out_ports
+        out = {ports[phase % len(ports)]: [(fired + received) % 7]}
+        if len(ports) > 1 and (fired + phase) % 2:
+            out[ports[(phase + 1) % len(ports)]] = []  # an empty bag: no event, in the hierarchy as closed
+        return out
 
 
 @dataclasses.dataclass(frozen=True)
