@@ -81,7 +81,12 @@ def test_play_advances_the_time(browser: object, paper_60: Path) -> None:
     try:
         page.set_time(0.0)
         page.page.click("#play")
-        page.page.wait_for_function("Number(document.getElementById('time').value) > 0", timeout=5_000)
+        # Polled from here: playwright's wait_for_function evaluates its string in the page, which the
+        # page's Content-Security-Policy (no eval) refuses whenever a second poll is needed.
+        for _ in range(250):  # 250 x 20 ms: 5 s
+            if float(page.page.input_value("#time")) > 0.0:
+                break
+            page.page.wait_for_timeout(20)
         page.page.click("#play")  # pause
         paused = float(page.page.input_value("#time"))
         page.page.wait_for_timeout(200)
