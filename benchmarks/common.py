@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import os
 import platform
+import resource
 import statistics
 import subprocess
 import sys
@@ -17,6 +18,33 @@ REPO_ROOT = Path(__file__).resolve().parents[1]
 
 class BenchmarkError(RuntimeError):
     """A worker failed, or two simulators disagreed on the work done."""
+
+
+# -- this process and this machine, as Linux reports them ---------------------------------------
+def rss_bytes() -> int:
+    """This process's resident set now."""
+    with open("/proc/self/statm", encoding="ascii") as handle:
+        return int(handle.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
+
+
+def max_rss_bytes() -> int:
+    """This process's largest resident set so far."""
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+
+
+def memory_available_bytes() -> int:
+    """The memory the kernel says new work can take (MemAvailable)."""
+    with open("/proc/meminfo", encoding="ascii") as handle:
+        for line in handle:
+            if line.startswith("MemAvailable:"):
+                return int(line.split()[1]) * 1024
+    raise BenchmarkError("no MemAvailable in /proc/meminfo")
+
+
+def loadavg() -> str:
+    """The machine's load averages, as /proc/loadavg gives them."""
+    with open("/proc/loadavg", encoding="ascii") as handle:
+        return handle.read().strip()
 
 
 def run_worker(module: str, args: Sequence[str], timeout: float = 900.0) -> dict[str, Any]:

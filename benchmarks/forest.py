@@ -31,7 +31,6 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import os
 import resource
 import subprocess
 import sys
@@ -41,7 +40,18 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from benchmarks.common import REPO_ROOT, BenchmarkError, format_table, machine, machine_line, median, run_worker
+from benchmarks.common import (
+    REPO_ROOT,
+    BenchmarkError,
+    format_table,
+    machine,
+    machine_line,
+    max_rss_bytes,
+    median,
+    memory_available_bytes,
+    rss_bytes,
+    run_worker,
+)
 
 MODULE = "benchmarks.forest"
 ATOMIC_SIZES = (60, 200, 600, 3000)
@@ -73,13 +83,8 @@ def bench_scenario(rows: int, until_s: float | None = None) -> Any:
 
 
 # -- workers: one measurement in this fresh interpreter ----------------------------------------
-def _rss_bytes() -> int:
-    with open("/proc/self/statm", encoding="ascii") as handle:
-        return int(handle.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
 
 
-def _max_rss_bytes() -> int:
-    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
 
 
 def _cpu_s() -> float:
@@ -106,17 +111,17 @@ def _hold(form: Any, precision: Any, rows: int) -> dict[str, Any]:
     from firedevs.forest.scenario import Form
 
     gc.collect()
-    rss_before = _rss_bytes()
+    rss_before = rss_bytes()
     # If the imports and the compilation peaked above what they now hold, ru_maxrss cannot see a
     # model smaller than that difference: it is reported, so that a small grid's figure is read so.
-    peak_hidden_below = max(0, _max_rss_bytes() - rss_before)
+    peak_hidden_below = max(0, max_rss_bytes() - rss_before)
     started = time.perf_counter()
     top, reader = build_model(bench_scenario(rows, SHORT_FIRE_S), form, precision)
     simulator = Simulator(top)
     built = time.perf_counter()
     simulator.run(until=SHORT_FIRE_S)
     finished = time.perf_counter()
-    peak_above = _max_rss_bytes() - rss_before
+    peak_above = max_rss_bytes() - rss_before
     if form is Form.ATOMIC:
         ignited = int(np.count_nonzero(reader.state.phase >= 2))  # type: ignore[union-attr]  # BURNING or ASH
     else:
@@ -164,11 +169,11 @@ def worker(kind: str, form_name: str, rows: int, precision_name: str) -> dict[st
                 largest_front=state.largest_front,
             )
         return out
-    rss_before, max_rss_before = _rss_bytes(), _max_rss_bytes()
+    rss_before, max_rss_before = rss_bytes(), max_rss_bytes()
     cpu_before = _cpu_s()
     result = simulate(scenario, form, precision=precision)
     cpu_s = _cpu_s() - cpu_before
-    max_rss_after = _max_rss_bytes()
+    max_rss_after = max_rss_bytes()
     if result.ignited_cells != cells:
         raise BenchmarkError(f"{form_name} {rows}x{rows}: {result.ignited_cells} of {cells} cells ignited")
     out.update(
@@ -264,12 +269,6 @@ def _compare(repeat: int) -> list[dict[str, Any]]:
     return runs
 
 
-def _memory_available() -> int:
-    with open("/proc/meminfo", encoding="ascii") as handle:
-        for line in handle:
-            if line.startswith("MemAvailable:"):
-                return int(line.split()[1]) * 1024
-    return 0
 
 
 def _estimate_coupled_big(results: list[dict[str, Any]]) -> dict[str, Any] | None:
@@ -293,7 +292,7 @@ def measure_all(huge: bool, coupled_big: bool, repeat: int) -> dict[str, Any]:
     notes: list[str] = []
     atomic_sizes = list(ATOMIC_SIZES)
     if huge:
-        available = _memory_available()
+        available = memory_available_bytes()
         if available >= HUGE_NEEDS_BYTES:
             atomic_sizes.append(HUGE_SIZE)
         else:

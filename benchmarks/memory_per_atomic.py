@@ -28,7 +28,6 @@ import argparse
 import gc
 import json
 import math
-import os
 import sys
 import tracemalloc
 from collections.abc import Callable, Sequence
@@ -36,7 +35,7 @@ from typing import Any
 
 from firedevs.devs import INFINITY, Atomic, Coupled, InPort, Inputs, OutPort, Outputs
 
-from benchmarks.common import BenchmarkError, format_table, machine, machine_line, run_worker
+from benchmarks.common import BenchmarkError, format_table, machine, machine_line, rss_bytes, run_worker
 
 MODULE = "benchmarks.memory_per_atomic"
 SIMULATORS = ("firedevs", "xdevs")
@@ -132,9 +131,6 @@ def _make_simulator(simulator: str, model: Any) -> Any:
 
 
 # -- the worker --------------------------------------------------------------------------------
-def _rss_bytes() -> int:
-    with open("/proc/self/statm", encoding="ascii") as handle:
-        return int(handle.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
 
 
 def worker(simulator: str, model_name: str, n: int, mode: str) -> dict[str, Any]:
@@ -156,7 +152,7 @@ def worker(simulator: str, model_name: str, n: int, mode: str) -> dict[str, Any]
 
         def measure() -> int:
             gc.collect()
-            return _rss_bytes()
+            return rss_bytes()
 
     base = measure()
     model, atomics, couplings = build(n)

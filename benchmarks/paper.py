@@ -28,7 +28,7 @@ import sys
 from collections.abc import Sequence
 from typing import Any
 
-from benchmarks.common import BenchmarkError, format_table, machine, machine_line
+from benchmarks.common import BenchmarkError, format_table, loadavg, machine, machine_line, memory_available_bytes
 from benchmarks.forest import measure_one
 
 PAPER_ROWS = 60
@@ -50,17 +50,8 @@ FORMS = ("coupled", "atomic")
 GIB = 2**30
 
 
-def _memory_available_bytes() -> int:
-    with open("/proc/meminfo", encoding="ascii") as handle:
-        for line in handle:
-            if line.startswith("MemAvailable:"):
-                return int(line.split()[1]) * 1024
-    raise BenchmarkError("no MemAvailable in /proc/meminfo")
 
 
-def _loadavg() -> str:
-    with open("/proc/loadavg", encoding="ascii") as handle:
-        return handle.read().strip()
 
 
 def _measure_grid(form: str, rows: int) -> dict[str, Any]:
@@ -104,7 +95,7 @@ def _extrapolated_max(bytes_per_cell: float, budget_bytes: int, precision: str) 
 def measure_all(quick: bool, budget_gib: float) -> dict[str, Any]:
     notes: list[str] = []
     budget_bytes = int(budget_gib * GIB)
-    loadavg_before = _loadavg()
+    loadavg_before = loadavg()
     coupled_big = QUICK_COUPLED_BIG_ROWS if quick else BIG_ROWS
     grids: dict[str, dict[int, dict[str, Any]]] = {form: {} for form in FORMS}
     for form, rows in (("coupled", PAPER_ROWS), ("atomic", PAPER_ROWS), ("atomic", BIG_ROWS), ("coupled", coupled_big)):
@@ -133,7 +124,7 @@ def measure_all(quick: bool, budget_gib: float) -> dict[str, Any]:
         "maxima": maxima,
         "notes": notes,
         "loadavg_before": loadavg_before,
-        "loadavg_after": _loadavg(),
+        "loadavg_after": loadavg(),
         "machine": machine(),
     }
 
@@ -263,7 +254,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     if not args.memory_budget_gib > 0:
         parser.error(f"--memory-budget-gib: expected a positive number, got {args.memory_budget_gib}")
-    available = _memory_available_bytes()
+    available = memory_available_bytes()
     if not args.quick and args.memory_budget_gib * GIB > available - GIB:
         # A budget the machine cannot give would be measured as swapping or the OOM killer.
         parser.error(f"--memory-budget-gib {args.memory_budget_gib:g}: only {available / GIB:.1f} GiB available "

@@ -33,8 +33,17 @@ import time
 from collections.abc import Sequence
 from typing import Any
 
-from benchmarks.common import BenchmarkError, format_table, machine, machine_line, run_worker
-from benchmarks.forest import _max_rss_bytes, _rss_bytes, bench_scenario
+from benchmarks.common import (
+    BenchmarkError,
+    format_table,
+    loadavg,
+    machine,
+    machine_line,
+    max_rss_bytes,
+    rss_bytes,
+    run_worker,
+)
+from benchmarks.forest import bench_scenario
 
 MODULE = "benchmarks.peers"
 SYSTEMS = ("firedevs_atomic", "firedevs_coupled", "xdevs", "pyretechnics")
@@ -65,12 +74,12 @@ def _firedevs(form_name: str, rows: int, until_s: float) -> dict[str, Any]:
 
     form = Form(form_name)
     warm_up()
-    rss_before = _rss_bytes()
+    rss_before = rss_bytes()
     result = simulate(bench_scenario(rows, until_s), form)
     burned_mask = result.arrival_time_s <= until_s
     return {"build_s": result.build_s, "simulate_s": result.simulate_s, "burned_cells": int(burned_mask.sum()),
             "arrival_sum_s": float(result.arrival_time_s[burned_mask].sum()),
-            "peak_rss_above_baseline_bytes": max(0, _max_rss_bytes() - rss_before)}  # fmt: skip
+            "peak_rss_above_baseline_bytes": max(0, max_rss_bytes() - rss_before)}  # fmt: skip
 
 
 def _xdevs(rows: int, until_s: float) -> dict[str, Any]:
@@ -152,7 +161,7 @@ def _xdevs(rows: int, until_s: float) -> dict[str, Any]:
         def lambdaf(self) -> None:
             self.o_out.add(0)
 
-    rss_before = _rss_bytes()
+    rss_before = rss_bytes()
     started = time.perf_counter()
     top = Coupled("forest")
     cells = [FireCell(f"c{r}_{c}") for r in range(rows) for c in range(rows)]
@@ -175,7 +184,7 @@ def _xdevs(rows: int, until_s: float) -> dict[str, Any]:
     burned = [cell.arrival for cell in cells if cell.arrival <= until_s]
     return {"build_s": built - started, "simulate_s": finished - built, "burned_cells": len(burned),
             "arrival_sum_s": math.fsum(burned),
-            "peak_rss_above_baseline_bytes": max(0, _max_rss_bytes() - rss_before)}  # fmt: skip
+            "peak_rss_above_baseline_bytes": max(0, max_rss_bytes() - rss_before)}  # fmt: skip
 
 
 def _pyretechnics(rows: int, until_s: float) -> dict[str, Any]:
@@ -207,7 +216,7 @@ def _pyretechnics(rows: int, until_s: float) -> dict[str, Any]:
         "fuel_moisture_dead_100hr": moisture.dead_100h, "fuel_moisture_live_herbaceous": moisture.live_herb,
         "fuel_moisture_live_woody": moisture.live_woody, "foliar_moisture": 1.0,
     }  # fmt: skip
-    rss_before = _rss_bytes()
+    rss_before = rss_bytes()
     started = time.perf_counter()
     cubes = {name: SpaceTimeCube(shape, value) for name, value in constants.items()}
     state = SpreadState(shape).ignite_cell((rows // 2, rows // 2))
@@ -218,7 +227,7 @@ def _pyretechnics(rows: int, until_s: float) -> dict[str, Any]:
     finished = time.perf_counter()
     phi = state.get_full_matrices(["phi"])["phi"]
     return {"build_s": built - started, "simulate_s": finished - built, "burned_cells": int(np.count_nonzero(phi <= 0)),
-            "peak_rss_above_baseline_bytes": max(0, _max_rss_bytes() - rss_before)}  # fmt: skip
+            "peak_rss_above_baseline_bytes": max(0, max_rss_bytes() - rss_before)}  # fmt: skip
 
 
 def worker(system: str, rows: int, until_s: float) -> dict[str, Any]:
@@ -254,9 +263,7 @@ def measure_all(rows: int) -> dict[str, Any]:
         result["installed"] = True
         systems[system] = result
         print(f"  {system}: {result['burned_cells_per_s']:,.0f} burned cells/s", file=sys.stderr, flush=True)
-    with open("/proc/loadavg", encoding="ascii") as handle:
-        load = handle.read().strip()
-    return {"rows": rows, "until_s": until_s, "systems": systems, "loadavg": load, "machine": machine()}
+    return {"rows": rows, "until_s": until_s, "systems": systems, "loadavg": loadavg(), "machine": machine()}
 
 
 def format_peers(measured: dict[str, Any], command: str) -> str:

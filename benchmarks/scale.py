@@ -24,7 +24,15 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from benchmarks.common import BenchmarkError, format_table, machine, machine_line, run_worker
+from benchmarks.common import (
+    BenchmarkError,
+    format_table,
+    loadavg,
+    machine,
+    machine_line,
+    memory_available_bytes,
+    run_worker,
+)
 from benchmarks.forest import measure_one
 
 FRONT_MODULE = "benchmarks.front"
@@ -37,21 +45,12 @@ BILLION_MARGIN_BYTES = 2 * 2**30
 GIB = 2**30
 
 
-def _memory_available_bytes() -> int:
-    with open("/proc/meminfo", encoding="ascii") as handle:
-        for line in handle:
-            if line.startswith("MemAvailable:"):
-                return int(line.split()[1]) * 1024
-    raise BenchmarkError("no MemAvailable in /proc/meminfo")
 
 
-def _loadavg() -> str:
-    with open("/proc/loadavg", encoding="ascii") as handle:
-        return handle.read().strip()
 
 
 def measure_all(max_cells: int, billion: bool) -> dict[str, Any]:
-    loadavg_before = _loadavg()
+    loadavg_before = loadavg()
     runs = []
     for decade in DECADES:
         if 10**decade > max_cells:
@@ -67,14 +66,14 @@ def measure_all(max_cells: int, billion: bool) -> dict[str, Any]:
     if billion:
         side = math.isqrt(BILLION)
         needed = side * side * BILLION_BYTES_PER_CELL + BILLION_MARGIN_BYTES
-        available = _memory_available_bytes()
+        available = memory_available_bytes()
         if available >= needed:
             billion_run = measure_one("time", "atomic", side, "float32", 7200.0)
         else:
             notes.append(f"10^9 cells (float32, uniform) not run: needs ~{needed / GIB:.1f} GiB, "
                          f"{available / GIB:.1f} GiB available now")  # fmt: skip
     return {"runs": runs, "billion": billion_run, "notes": notes, "loadavg_before": loadavg_before,
-            "loadavg_after": _loadavg(), "machine": machine()}  # fmt: skip
+            "loadavg_after": loadavg(), "machine": machine()}  # fmt: skip
 
 
 def format_scale(measured: dict[str, Any], command: str) -> str:
