@@ -65,7 +65,8 @@ def _delays_s(scenario: Any) -> list[float]:
     rates = landscape_rates(scenario)
     if rates.class_count != 1:
         raise BenchmarkError(f"the peers' fire has one site class, got {rates.class_count}")
-    return [float(d) for d in rates.delays_s(0)[0]]
+    # The front's own division (forest/_front.py): d_i / R_i, never reached where R_i = 0.
+    return [float(d / r) if r > 0.0 else math.inf for d, r in zip(rates.distances_m, rates.rates_mps[0, 0])]
 
 
 def _firedevs(form_name: str, rows: int, until_s: float) -> dict[str, Any]:

@@ -1,4 +1,4 @@
-"""`firedevs bench paper|peers|scale`: bad input is refused before anything is measured."""
+"""`firedevs bench paper|peers|scale`: bad input is refused before anything is measured; peers runs end to end."""
 
 from __future__ import annotations
 
@@ -24,3 +24,23 @@ def test_scale_refuses_a_plot_that_is_not_png(capsys: pytest.CaptureFixture[str]
     # Catches a --plot path handed to matplotlib unchecked (it would pick a format from the suffix).
     assert main(["bench", "scale", "--plot", "scale.pdf"]) == 2
     assert "--plot" in capsys.readouterr().err
+
+
+def test_peers_run_the_same_fire_end_to_end() -> None:
+    # A smoke run on a 6 x 6 grid (3 s): it caught bench peers reading a rates method that no longer
+    # existed. The three DEVS systems run the same delays, so they burn the same cells at the same
+    # times; a peer that read other delays (or none) would differ in the sum of arrival times.
+    import json
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    repo = Path(__file__).resolve().parents[2]
+    done = subprocess.run([sys.executable, "-m", "benchmarks.peers", "--rows", "6", "--json"], cwd=repo,
+                          capture_output=True, text=True, timeout=300, check=False)  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    systems = json.loads(done.stdout)["systems"]
+    devs = [systems[name] for name in ("firedevs_atomic", "firedevs_coupled", "xdevs")]
+    assert [system["burned_cells"] for system in devs] == [36, 36, 36]
+    assert devs[0]["arrival_sum_s"] > 0.0
+    assert all(system["arrival_sum_s"] == pytest.approx(devs[0]["arrival_sum_s"], rel=1e-12) for system in devs)
