@@ -9,14 +9,19 @@ from hypothesis import strategies as st
 
 from firedevs.fire import (
     COMPASS,
+    COMPASS_BEARINGS_DEG,
     NEIGHBOUR_OFFSETS,
+    Neighbourhood,
     OutOfRangeError,
     eccentricity,
     length_to_breadth_ratio,
     neighbour_angles_deg,
+    neighbour_bearings_deg,
     neighbour_delays,
     neighbour_distances_m,
+    neighbour_offsets,
     neighbour_rates,
+    opposite_directions,
     spread_rate_at_angle,
 )
 
@@ -116,3 +121,49 @@ def test_rate_falls_away_from_the_head(lw: float, theta: float, step: float) -> 
 @given(st.floats(0.0, 20.0), st.floats(0.01, 5.0))
 def test_eq3_grows_with_wind(v: float, dv: float) -> None:
     assert length_to_breadth_ratio(v + dv) > length_to_breadth_ratio(v)
+
+
+# --- larger neighbourhoods ---------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("neighbourhood", list(Neighbourhood))
+def test_neighbourhood_moves_by_their_geometry(neighbourhood: Neighbourhood) -> None:
+    """The moves against a description from their lengths: 8 are the cells at Chebyshev distance 1; 16 add
+    the cells at squared distance 5 (knight's moves); 24 are every other cell of the 5 x 5 square. Catches a
+    list that misses or repeats a move, or that is not ordered clockwise from north."""
+    expected_lengths = {
+        Neighbourhood.MOORE_8: {1, 2},
+        Neighbourhood.KNIGHT_16: {1, 2, 5},
+        Neighbourhood.SQUARE_24: {1, 2, 4, 5, 8},
+    }[neighbourhood]
+    offsets = neighbour_offsets(neighbourhood)
+    assert len(offsets) == len(set(offsets)) == int(neighbourhood)
+    assert {r * r + c * c for r, c in offsets} == expected_lengths
+    bearings = neighbour_bearings_deg(neighbourhood)
+    assert offsets[0] == (-1, 0)
+    assert np.all(np.diff(bearings) >= 0.0)
+    # Each bearing from the move's own vector, by complex argument (not atan2 of (col, -row) as the module).
+    for (r, c), bearing in zip(offsets, bearings, strict=True):
+        z = complex(-r, c)  # north is the real axis, east the imaginary: the argument is clockwise from north
+        assert bearing == pytest.approx(np.degrees(np.angle(z)) % 360.0, abs=1e-12)  # rounding of the angle only
+    back = opposite_directions(neighbourhood)
+    assert all(offsets[back[i]] == (-r, -c) for i, (r, c) in enumerate(offsets))
+
+
+def test_moore_neighbourhood_is_the_spec_decomposition_to_the_bit() -> None:
+    """The neighbourhood-aware functions give exactly the 8-neighbour numbers the forms were checked with."""
+    assert neighbour_offsets(Neighbourhood.MOORE_8) == NEIGHBOUR_OFFSETS
+    assert np.array_equal(neighbour_bearings_deg(Neighbourhood.MOORE_8), COMPASS_BEARINGS_DEG)
+    assert np.array_equal(neighbour_distances_m(30.0), 30.0 * np.array([1.0, np.sqrt(2.0)] * 4))
+
+
+def test_knight_rates_follow_the_ellipse() -> None:
+    """A knight's move gets the ellipse's rate along its own bearing (atan(1/2) = 26.57 deg off north for NNE),
+    and its distance is sqrt(5) sides; a wrong bearing table (e.g. 22.5 deg steps) fails the first check."""
+    lw, ros = 2.0, 0.5
+    e = np.sqrt(lw**2 - 1.0) / lw
+    rates = neighbour_rates(ros, 0.0, lw, Neighbourhood.KNIGHT_16)
+    theta = np.arctan2(1.0, 2.0)
+    assert rates[1] == pytest.approx(ros * (1 - e) / (1 - e * np.cos(theta)), rel=1e-14)  # float rounding
+    assert neighbour_distances_m(10.0, Neighbourhood.KNIGHT_16)[1] == pytest.approx(10.0 * np.sqrt(5.0), rel=1e-15)
+    assert neighbour_delays(rates, 10.0, Neighbourhood.KNIGHT_16).shape == (16,)

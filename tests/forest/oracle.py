@@ -12,6 +12,13 @@ Rates come from the fire package only (`surface_fire_grid` over the landscape's 
 `SurfaceFire.neighbour_rates`); the travel time over the weather intervals (`travel_end_s`) and
 the search are this module's own.
 
+Larger neighbourhoods (16: and the knight's moves; 24: the 5 x 5 square) are described here by
+their geometry (`moves`), and each rate the fire package gives is checked against the ellipse
+(eq. 1) at the move's bearing computed here, so that a fire package whose rates and moves were in
+different orders fails loudly. The move-path rule (a move is open only when no cell whose interior
+its segment crosses is nonflammable) is found here by sampling the segment, not by the rational
+crossings of `firedevs.gis.move_path_cells`.
+
 Why Dijkstra is exact here: the distance a message covers between its departure s and a time
 tau is the integral of a piecewise-constant, non-negative rate, so a message that leaves later
 never arrives earlier (the edge functions are FIFO). For FIFO time-dependent edges, settling
@@ -28,13 +35,41 @@ import math
 import numpy as np
 
 from firedevs import units
-from firedevs.fire import surface_fire_grid
+from firedevs.fire import Neighbourhood, surface_fire_grid
 from firedevs.forest.scenario import Scenario
 from firedevs.gis import Landscape, SlopeUnits
 
 # (d_row, d_col) toward N, NE, E, SE, S, SW, W, NW, written out here rather than imported, so that a
 # wrong order of the fire package's neighbours would show as a mismatch: row 0 is north, col 0 west.
 COMPASS_OFFSETS = ((-1, 0), (-1, 1), (0, 1), (1, 1), (1, 0), (1, -1), (0, -1), (-1, -1))
+_SAMPLES_PER_MOVE = 1000  # points along a move's segment; even, so that none falls on a grid vertex
+
+
+def move_bearing_deg(d_row: int, d_col: int) -> float:
+    """Degrees clockwise from north of a move (row 0 north): the argument of north + i east."""
+    return math.degrees(math.atan2(d_col, -d_row)) % 360.0
+
+
+def moves(neighbourhood: Neighbourhood) -> tuple[tuple[int, int], ...]:
+    """The neighbourhood's moves in the fire package's order: the compass eight for Moore; for the others
+    every cell with max(|d_row|, |d_col|) <= 2 of the kind the neighbourhood adds, by bearing then length."""
+    if neighbourhood is Neighbourhood.MOORE_8:
+        return COMPASS_OFFSETS
+    square = [(r, c) for r in range(-2, 3) for c in range(-2, 3) if (r, c) != (0, 0)]
+    if neighbourhood is Neighbourhood.KNIGHT_16:
+        square = [(r, c) for r, c in square if max(abs(r), abs(c)) == 1 or abs(r * c) == 2]
+    # Bearings of moves on a common ray are equal numbers here (atan2 of proportional arguments is the same
+    # correctly rounded angle for these small integers), so sorting keeps a ray's moves together.
+    return tuple(sorted(square, key=lambda m: (round(move_bearing_deg(*m), 9), abs(m[0]) + abs(m[1]))))
+
+
+def crossed_cells(d_row: int, d_col: int) -> tuple[tuple[int, int], ...]:
+    """Cells between a move's ends whose interior its centre-to-centre segment passes through, by sampling."""
+    cells = set()
+    for j in range(_SAMPLES_PER_MOVE):
+        t = (j + 0.5) / _SAMPLES_PER_MOVE
+        cells.add((math.floor(0.5 + t * d_row), math.floor(0.5 + t * d_col)))
+    return tuple(sorted(cells - {(0, 0), (d_row, d_col)}))
 
 
 def slope_degrees(landscape: Landscape) -> np.ndarray:
@@ -46,21 +81,31 @@ def slope_degrees(landscape: Landscape) -> np.ndarray:
 
 
 def rates_by_weather(scenario: Scenario) -> np.ndarray:
-    """Spread rates (m/s) of every cell toward its 8 neighbours under each weather entry, shape
-    (weathers, rows, cols, 8): the sender's rate, from its own fuel, slope and aspect (spec eqs. 1-3).
+    """Spread rates (m/s) of every cell toward its K neighbours under each weather entry, shape
+    (weathers, rows, cols, K): the sender's rate, from its own fuel, slope and aspect (spec eqs. 1-3).
     Nonflammable cells get 0 (they never burn, so they never send)."""
     landscape = scenario.cell_landscape()
     burnable = ~landscape.nonflammable()
     fuel = np.asarray(landscape.fuel)[burnable]
     slope = slope_degrees(landscape)[burnable]
     aspect = np.asarray(landscape.aspect_deg, dtype=np.float64)[burnable]
-    rates = np.zeros((len(scenario.weather), landscape.rows, landscape.cols, 8))
+    neighbourhood = scenario.neighbourhood
+    bearings = np.array([move_bearing_deg(*m) for m in moves(neighbourhood)])
+    rates = np.zeros((len(scenario.weather), landscape.rows, landscape.cols, len(bearings)))
     for k, weather in enumerate(scenario.weather):
         fire = surface_fire_grid(fuel, scenario.moisture, weather.wind_speed_mps, weather.wind_from_deg,
                                  slope, aspect, scenario.spread_options())  # fmt: skip
-        cell_rates = fire.neighbour_rates()
+        cell_rates = fire.neighbour_rates(neighbourhood)
         if not np.all(np.isfinite(cell_rates) & (cell_rates >= 0.0)):
             raise ValueError(f"weather {k}: the fire package gave rates that are not finite and >= 0")
+        # Eq. 1 at this module's bearings: R_max (1 - e) / (1 - e cos theta), e = sqrt(lw^2 - 1) / lw.
+        lw = np.maximum(np.asarray(fire.length_to_breadth, dtype=np.float64), 1.0)[..., None]
+        e = np.sqrt(lw * lw - 1.0) / lw
+        theta = np.radians(bearings - np.asarray(fire.direction_deg, dtype=np.float64)[..., None])
+        expected = np.asarray(fire.ros_max_mps, dtype=np.float64)[..., None] * (1.0 - e) / (1.0 - e * np.cos(theta))
+        # Both are eq. 1 in float64; they differ by the rounding of the angle (a few ulps of cos).
+        if not np.allclose(cell_rates, expected, rtol=1e-9, atol=0.0):
+            raise ValueError(f"weather {k}: the fire package's rates are not the ellipse's along {moves(neighbourhood)}")
         rates[k][burnable] = cell_rates
     return rates
 
@@ -101,7 +146,9 @@ def arrival_times(scenario: Scenario) -> np.ndarray:
     # that the search below is plain Python arithmetic.
     rates = np.moveaxis(rates_by_weather(scenario), 0, -1).tolist()
     side = landscape.cell_size_m
-    distances = [side * math.sqrt(2.0) if d_row and d_col else side for d_row, d_col in COMPASS_OFFSETS]
+    offsets = moves(scenario.neighbourhood)
+    distances = [side * math.sqrt(d_row * d_row + d_col * d_col) for d_row, d_col in offsets]
+    paths = [crossed_cells(d_row, d_col) for d_row, d_col in offsets]
 
     best = [[math.inf] * cols for _ in range(rows)]
     queue: list[tuple[float, int, int]] = []
@@ -117,10 +164,12 @@ def arrival_times(scenario: Scenario) -> np.ndarray:
         if settled[row][col]:
             continue
         settled[row][col] = True
-        for i, (d_row, d_col) in enumerate(COMPASS_OFFSETS):
+        for i, (d_row, d_col) in enumerate(offsets):
             r, c = row + d_row, col + d_col
             if not (0 <= r < rows and 0 <= c < cols) or blocked[r][c] or settled[r][c]:
                 continue
+            if any(blocked[row + p_row][col + p_col] for p_row, p_col in paths[i]):
+                continue  # the move-path rule: it would cross a nonflammable cell
             reached = travel_end_s(time_s, distances[i], rates[row][col][i], change_times)
             if reached < best[r][c]:
                 best[r][c] = reached

@@ -11,7 +11,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from firedevs.errors import ScenarioError
-from firedevs.fire import FuelMoisture, HerbaceousTransfer, SpreadOptions, WindHeight, WindLimit
+from firedevs.fire import FuelMoisture, HerbaceousTransfer, Neighbourhood, SpreadOptions, WindHeight, WindLimit
 from firedevs.forest.scenario import (
     BUILTIN_SCENARIOS,
     Form,
@@ -409,3 +409,18 @@ def scenarios(draw: st.DrawFn) -> Scenario:
 def test_generated_scenarios_round_trip(scenario: Scenario) -> None:
     # Every float is written by repr, so it must read back bit for bit: exact equality, no tolerance.
     assert scenario_from_dict(tomllib.loads(scenario_to_toml(scenario))) == scenario
+
+
+def test_neighbourhood_option() -> None:
+    """[run] neighbourhood takes 8, 16 or 24, round-trips through the TOML writer, and refuses anything else
+    naming the key."""
+    document = tomllib.loads(scenario_to_toml(BUILTIN_SCENARIOS["paper-60"]))
+    assert scenario_from_dict(document).neighbourhood is Neighbourhood.MOORE_8
+    document.setdefault("run", {})["neighbourhood"] = 16
+    scenario = scenario_from_dict(document)
+    assert scenario.neighbourhood is Neighbourhood.KNIGHT_16
+    assert scenario_from_dict(tomllib.loads(scenario_to_toml(scenario))).neighbourhood is Neighbourhood.KNIGHT_16
+    for bad in (12, "16", True, 16.0):
+        document["run"]["neighbourhood"] = bad
+        with pytest.raises(ScenarioError, match=r"\[run\] neighbourhood"):
+            scenario_from_dict(document)

@@ -2,7 +2,8 @@
 
 Independent of the DEVS kernel.  The forest package calls `surface_fire` / `surface_fire_grid` for the head
 fire, then `SurfaceFire.neighbour_rates()` / `neighbour_delays(cell_size_m)` or `ellipse.neighbour_rates`
-for the 8 neighbours in the order of `COMPASS` (N, NE, E, SE, S, SW, W, NW).
+for the 8 neighbours in the order of `COMPASS` (N, NE, E, SE, S, SW, W, NW), or those of a larger
+`Neighbourhood` in the order of `neighbour_offsets`.
 """
 
 from firedevs.fire.dead_fuel_moisture import (
@@ -23,12 +24,16 @@ from firedevs.fire.ellipse import (
     COMPASS,
     COMPASS_BEARINGS_DEG,
     NEIGHBOUR_OFFSETS,
+    Neighbourhood,
     eccentricity,
     length_to_breadth_ratio,
     neighbour_angles_deg,
+    neighbour_bearings_deg,
     neighbour_delays,
     neighbour_distances_m,
+    neighbour_offsets,
     neighbour_rates,
+    opposite_directions,
     spread_rate_at_angle,
 )
 from firedevs.fire.errors import FireInputError, OutOfRangeError, UnknownFuelModelError
@@ -51,6 +56,7 @@ __all__ = [
     "FUEL_MODELS",
     "HUNDRED_HOUR_STICK",
     "NEIGHBOUR_OFFSETS",
+    "Neighbourhood",
     "TEN_HOUR_STICK",
     "DeadMoistureHistory",
     "DeadMoistureModel",
@@ -76,9 +82,12 @@ __all__ = [
     "get_fuel_model",
     "length_to_breadth_ratio",
     "neighbour_angles_deg",
+    "neighbour_bearings_deg",
     "neighbour_delays",
     "neighbour_distances_m",
+    "neighbour_offsets",
     "neighbour_rates",
+    "opposite_directions",
     "site_air",
     "solar_radiation_w_m2",
     "spread_rate_at_angle",

@@ -111,13 +111,15 @@ class SurfaceFire:
     #: Byram's fireline intensity at the head, I_B = H_A R (kW/m).
     fireline_intensity_kw_m: Array
 
-    def neighbour_rates(self) -> Array:
-        """Rates (m/s) toward N, NE, E, SE, S, SW, W, NW, shape (..., 8) (spec eqs. 1-2)."""
-        return ellipse.neighbour_rates(self.ros_max_mps, self.direction_deg, self.length_to_breadth)
+    def neighbour_rates(self, neighbourhood: ellipse.Neighbourhood = ellipse.Neighbourhood.MOORE_8) -> Array:
+        """Rates (m/s) toward the neighbours (N, NE, E, SE, S, SW, W, NW for the 8), shape (..., K) (spec eqs. 1-2)."""
+        return ellipse.neighbour_rates(self.ros_max_mps, self.direction_deg, self.length_to_breadth, neighbourhood)
 
-    def neighbour_delays(self, cell_size_m: float) -> Array:
-        """Delays (s) to reach the centres of the 8 neighbours of a square cell, shape (..., 8) (spec eq. 4)."""
-        return ellipse.neighbour_delays(self.neighbour_rates(), cell_size_m)
+    def neighbour_delays(
+        self, cell_size_m: float, neighbourhood: ellipse.Neighbourhood = ellipse.Neighbourhood.MOORE_8
+    ) -> Array:
+        """Delays (s) to reach the centres of the neighbours of a square cell, shape (..., K) (spec eq. 4)."""
+        return ellipse.neighbour_delays(self.neighbour_rates(neighbourhood), cell_size_m, neighbourhood)
 
 
 def fuelbed_of(models: Sequence[FuelModel]) -> rothermel.Fuelbed:

@@ -20,6 +20,8 @@ import math
 from typing import Any
 
 from firedevs.devs import INFINITY, Atomic, Coupled, InPort, Inputs, OutPort, Outputs, time_until
+from firedevs.errors import InvalidInputError
+from firedevs.fire import Neighbourhood
 from firedevs.forest.components import GISInterface, Igniter, IgnitionOrder, RothermelModel, SpreadRequest
 from firedevs.forest.rates import LandscapeRates, landscape_rates
 from firedevs.forest.scenario import Scenario
@@ -261,6 +263,9 @@ class ForestCellSpace(Coupled):
         """``rates``: the landscape's site classes (computed from ``scenario`` if not given)."""
         super().__init__(name)
         rates = landscape_rates(scenario) if rates is None else rates
+        if rates.neighbourhood is not Neighbourhood.MOORE_8:
+            raise InvalidInputError(f"the coupled form runs the 8-neighbourhood only, got [run] neighbourhood = "
+                                    f"{int(rates.neighbourhood)}")  # fmt: skip
         rows, cols = scenario.grid.rows, scenario.grid.cols
         self.rows, self.cols = rows, cols
         ignite = self.add_in_port("ignite", IgnitionOrder)

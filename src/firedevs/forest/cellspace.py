@@ -20,6 +20,7 @@ import numpy as np
 
 from firedevs.devs import Atomic, Coupled, InPort, Inputs, time_until
 from firedevs.errors import InvalidInputError
+from firedevs.fire import Neighbourhood
 from firedevs.forest import _front, rates
 from firedevs.forest.components import GISInterface, Igniter, IgnitionOrder, RatesTable, RothermelModel
 from firedevs.forest.rates import LandscapeRates
@@ -44,6 +45,9 @@ class CellSpaceState:
 
     def __init__(self, scenario: Scenario, landscape_rates: LandscapeRates, precision: TimePrecision) -> None:
         rows, cols = scenario.grid.rows, scenario.grid.cols
+        if landscape_rates.neighbourhood is not Neighbourhood.MOORE_8:
+            raise InvalidInputError(f"the atomic form runs the 8-neighbourhood only, got [run] neighbourhood = "
+                                    f"{int(landscape_rates.neighbourhood)}")  # fmt: skip
         if rows * cols > _front.MAX_CELLS or landscape_rates.class_count > _front.MAX_CLASSES:
             raise InvalidInputError(f"the atomic form holds at most {_front.MAX_CELLS:,} cells and "
                                     f"{_front.MAX_CLASSES:,} site classes, got {rows * cols:,} and "

@@ -1,6 +1,6 @@
 """Per-cell spread rates of a landscape: one table row per site class, shared by both forms.
 
-A cell's 8 neighbour rates depend on its fuel, slope and aspect and on the weather in force
+A cell's neighbour rates (8, or 16 or 24 with a larger `Neighbourhood`) depend on its fuel, slope and aspect and on the weather in force
 (moisture is uniform). Cells are therefore classified by their distinct (fuel, slope, aspect)
 triple, a *site class*, and the Rothermel model (``firedevs.fire.surface_fire_grid`` and the
 elliptical decomposition, checked against behave) is evaluated once per class and per weather
@@ -33,7 +33,7 @@ import numpy as np
 
 from firedevs import units
 from firedevs.errors import InvalidInputError
-from firedevs.fire import neighbour_distances_m, surface_fire_grid
+from firedevs.fire import Neighbourhood, neighbour_distances_m, neighbour_offsets, surface_fire_grid
 from firedevs.forest.scenario import Scenario
 from firedevs.gis import Landscape, SlopeUnits
 
@@ -50,10 +50,10 @@ class LandscapeRates:
 
     ``classes``: per cell (row-major, flat), its class, or `no_class` for nonflammable cells (a
     broadcast view when every cell is of one class). ``fuel_code``, ``slope_deg``, ``aspect_deg``:
-    per class, its triple. ``rates_mps``: (weather entries, classes, 8) rates toward N, NE, E, SE,
-    S, SW, W, NW (spec eqs. 1-2); ``ros_max_mps``, ``direction_deg``, ``length_to_breadth``:
-    (weather entries, classes), the head fire of each class. ``distances_m``: the 8
-    centre-to-centre distances.
+    per class, its triple. ``rates_mps``: (weather entries, classes, K) rates toward the K moves of
+    ``neighbourhood`` in the order of ``offsets`` (N, NE, E, SE, S, SW, W, NW for the 8; spec eqs.
+    1-2); ``ros_max_mps``, ``direction_deg``, ``length_to_breadth``: (weather entries, classes), the
+    head fire of each class. ``distances_m``: the K centre-to-centre distances.
     """
 
     classes: np.ndarray
@@ -65,6 +65,12 @@ class LandscapeRates:
     direction_deg: np.ndarray
     length_to_breadth: np.ndarray
     distances_m: np.ndarray
+    neighbourhood: Neighbourhood = Neighbourhood.MOORE_8
+
+    @property
+    def offsets(self) -> tuple[tuple[int, int], ...]:
+        """(d_row, d_col) of the K moves, in the order of the rates' last axis."""
+        return neighbour_offsets(self.neighbourhood)
 
     @property
     def no_class(self) -> int:
@@ -173,7 +179,8 @@ def landscape_rates(scenario: Scenario) -> LandscapeRates:
     weather = scenario.weather
     options = scenario.spread_options()
     count = fuel_code.shape[0]
-    rates = np.zeros((len(weather), count, 8))
+    neighbourhood = scenario.neighbourhood
+    rates = np.zeros((len(weather), count, len(neighbour_offsets(neighbourhood))))
     ros = np.zeros((len(weather), count))
     direction = np.zeros((len(weather), count))
     lw = np.ones((len(weather), count))
@@ -182,7 +189,7 @@ def landscape_rates(scenario: Scenario) -> LandscapeRates:
             moisture = scenario.moisture if entry.moisture is None else entry.moisture  # the entry's own, if any
             fire = surface_fire_grid(fuel_code, moisture, entry.wind_speed_mps, entry.wind_from_deg,
                                      slope_deg, aspect_deg, options)  # fmt: skip
-            rates[k] = fire.neighbour_rates()
+            rates[k] = fire.neighbour_rates(neighbourhood)
             ros[k], direction[k], lw[k] = fire.ros_max_mps, fire.direction_deg, fire.length_to_breadth
             bad = ~np.isfinite(rates[k]).all(axis=1)
             if bad.any():
@@ -201,5 +208,6 @@ def landscape_rates(scenario: Scenario) -> LandscapeRates:
         ros_max_mps=ros,
         direction_deg=direction,
         length_to_breadth=lw,
-        distances_m=neighbour_distances_m(landscape.cell_size_m),
+        distances_m=neighbour_distances_m(landscape.cell_size_m, neighbourhood),
+        neighbourhood=neighbourhood,
     )

@@ -29,6 +29,7 @@ from firedevs.fire import (
     FireInputError,
     FuelMoisture,
     HerbaceousTransfer,
+    Neighbourhood,
     SpreadOptions,
     WindHeight,
     WindLimit,
@@ -188,6 +189,8 @@ class Scenario:
     wind_adjustment_factor: float | None = None
     wind_limit: WindLimit = WindLimit.ROTHERMEL_1972
     herbaceous_transfer: HerbaceousTransfer = HerbaceousTransfer.SCOTT_BURGAN_2005
+    #: The cells a burning cell spreads to: the spec's Moore 8, or 16 or 24 (`firedevs.fire.Neighbourhood`).
+    neighbourhood: Neighbourhood = Neighbourhood.MOORE_8
     #: What `firedevs ensemble` draws in each run; None: its DEFAULT_ENSEMBLE.
     ensemble: EnsembleInputs | None = None
     # What equality compares of the landscape: the files it was read from, else the value itself (identity).
@@ -220,6 +223,7 @@ class Scenario:
         if self.length_to_breadth is not None:
             _set(self, "length_to_breadth", _real("[run] length_to_breadth", self.length_to_breadth, low=1.0))
         _check_spread_options(self)
+        _set(self, "neighbourhood", _neighbourhood("[run] neighbourhood", self.neighbourhood))
         if self.ensemble is not None:
             _check_ensemble(self)
 
@@ -342,6 +346,17 @@ def _landscape_grid(landscape: object, grid: object, fuel_model: object, terrain
         _fail("[grid]", f"a scenario with a [landscape] takes its grid from the landscape's rasters "
                         f"({derived}), got {_describe(grid)}")  # fmt: skip
     return derived
+
+
+def _neighbourhood(where: str, value: object) -> Neighbourhood:
+    """A neighbourhood from its member or its count of cells (8, 16 or 24)."""
+    if isinstance(value, Neighbourhood):
+        return value
+    counts = tuple(int(member) for member in Neighbourhood)
+    if isinstance(value, bool) or not isinstance(value, int) or value not in counts:
+        _fail(where, f"must be one of {', '.join(map(str, counts))} (cells a burning cell spreads to), "
+                     f"got {_describe(value)}")  # fmt: skip
+    return Neighbourhood(value)
 
 
 def _check_spread_options(scenario: Scenario) -> None:
@@ -613,7 +628,7 @@ _TABLE_KEYS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
     "moisture": (_MOISTURE_KEYS, ()),
     "terrain": (("slope_deg", "aspect_deg"), ()),
     "nonflammable": (("cells",), ()),
-    "run": ((), ("until_s", "report_times_s", "length_to_breadth")),
+    "run": ((), ("until_s", "report_times_s", "length_to_breadth", "neighbourhood")),
     "spread": ((), ("wind_height", "wind_adjustment_factor", "wind_limit", "herbaceous_transfer")),
     "ensemble": ((), ("wind_speed_mps", "wind_from_deg", "dead_moisture", "ignition")),
 }
@@ -857,6 +872,7 @@ def scenario_from_dict(document: Mapping[str, Any], base_dir: str | os.PathLike[
         until_s=run.get("until_s"),
         report_times_s=tuple(report_times),
         length_to_breadth=run.get("length_to_breadth"),
+        neighbourhood=run.get("neighbourhood", Neighbourhood.MOORE_8),
         landscape=landscape,
         wind_height=_option(spread, "wind_height", WindHeight, WindHeight.MIDFLAME),
         wind_adjustment_factor=spread.get("wind_adjustment_factor"),
@@ -978,6 +994,8 @@ def scenario_to_toml(scenario: Scenario, *, relative_to: str | os.PathLike[str] 
         lines.append(f"until_s = {_toml_float(scenario.until_s)}")
     if scenario.length_to_breadth is not None:
         lines.append(f"length_to_breadth = {_toml_float(scenario.length_to_breadth)}")
+    if scenario.neighbourhood is not Neighbourhood.MOORE_8:
+        lines.append(f"neighbourhood = {int(scenario.neighbourhood)}")
     if scenario.ensemble is not None:
         lines += ["", *_ensemble_lines(scenario.ensemble, relative_to)]
     return "\n".join(lines) + "\n"

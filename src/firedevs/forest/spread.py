@@ -11,8 +11,9 @@ from __future__ import annotations
 import dataclasses
 import math
 
-from firedevs.fire import NEIGHBOUR_OFFSETS, neighbour_distances_m
+from firedevs.fire import NEIGHBOUR_OFFSETS, Neighbourhood, neighbour_distances_m, neighbour_offsets
 from firedevs.forest.scenario import WeatherEntry
+from firedevs.gis import move_path_cells
 
 #: (d_row, d_col) of the neighbours N, NE, E, SE, S, SW, W, NW.
 OFFSETS = NEIGHBOUR_OFFSETS
@@ -57,6 +58,16 @@ class WeatherChange:
 def distances_m(cell_size_m: float) -> tuple[float, ...]:
     """Centre-to-centre distances to the 8 neighbours: the side, or the side times sqrt(2)."""
     return tuple(float(d) for d in neighbour_distances_m(cell_size_m))
+
+
+def move_paths(neighbourhood: Neighbourhood) -> tuple[tuple[tuple[int, int], ...], ...]:
+    """For each move of the neighbourhood (in the order of `neighbour_offsets`), the cells between its ends
+    that its centre-to-centre segment crosses (`firedevs.gis.move_path_cells`; none for the 8 neighbours).
+
+    The move-path rule of both forms: a move is open only when none of these cells is nonflammable; a move
+    closed so is treated as a move to outside the grid (no message arrives, the move counts as sent). With
+    it, no move crosses a barrier rasterized by `firedevs.gis.barrier_mask` (docs/farsite.md)."""
+    return tuple(move_path_cells(d_row, d_col) for d_row, d_col in neighbour_offsets(neighbourhood))
 
 
 def message_time(t_ref: float, distance_m: float, rate_mps: float) -> float:
