@@ -1,6 +1,7 @@
 """`firedevs rothermel` and `firedevs fuels` through the dispatcher; the wind and fuel options against behave."""
 
 import json
+import math
 
 import pytest
 
@@ -17,8 +18,9 @@ def test_json_holds_one_object(capsys: pytest.CaptureFixture[str]) -> None:
     report = json.loads(capsys.readouterr().out)
     assert set(report) == {
         "ros_max_mps", "direction_deg", "effective_wind_mps", "midflame_wind_mps", "wind_limited",
-        "length_to_breadth", "directions",
+        "length_to_breadth", "neighbourhood", "directions",
     }  # fmt: skip
+    assert report["neighbourhood"] == 8
     # The paper's printed values, to their printed precision.
     assert report["ros_max_mps"] == pytest.approx(0.26, abs=0.005)
     assert report["direction_deg"] == pytest.approx(180.0, abs=1e-9)
@@ -162,3 +164,73 @@ def test_unknown_choice_exits_2(flag: list, capsys) -> None:
         main([*PAPER, *flag])
     assert exit_info.value.code == 2
     assert flag[0] in capsys.readouterr().err
+
+
+# --- --neighbourhood 16 and 24 ------------------------------------------------------------------------------
+
+
+def _expected_moves(count: int) -> set[tuple[int, int]]:
+    """The moves written out here: the 8 around the cell, the knight's moves, or all of the 5 x 5 square."""
+    square = {(r, c) for r in range(-2, 3) for c in range(-2, 3)} - {(0, 0)}
+    if count == 8:
+        return {(r, c) for r, c in square if max(abs(r), abs(c)) == 1}
+    if count == 16:
+        return {(r, c) for r, c in square if max(abs(r), abs(c)) == 1 or abs(r * c) == 2}
+    return square
+
+
+@pytest.mark.parametrize("count", [8, 16, 24])
+def test_neighbourhood_table_is_the_ellipse_along_each_move(count: int, capsys: pytest.CaptureFixture[str]) -> None:
+    """The paper's case with lw = 1.5 (its Table 3): every row is eq. 1 at the move's own bearing, computed here
+    from its offset with atan2 (row + south, col + east), and its delay the move's length sqrt(dr^2 + dc^2) over
+    that rate. Catches a table whose rows, bearings or distances are those of the 8-neighbourhood or out of order
+    (a knight's move given the NE rate, or 1 m)."""
+    assert main([*PAPER, "--lw", "1.5", "--neighbourhood", str(count), "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report["neighbourhood"] == count
+    rows = report["directions"]
+    assert {tuple(row["offset"]) for row in rows} == _expected_moves(count) and len(rows) == count
+    e = math.sqrt(1.5**2 - 1.0) / 1.5
+    bearings = []
+    for row in rows:
+        d_row, d_col = row["offset"]
+        bearing = math.degrees(math.atan2(d_col, -d_row)) % 360.0
+        bearings.append(bearing)
+        theta = math.radians(bearing - report["direction_deg"])
+        expected = report["ros_max_mps"] * (1.0 - e) / (1.0 - e * math.cos(theta))
+        # Both are eq. 1 in float64 with the angle rounded differently: a few ulps.
+        assert row["ros_mps"] == pytest.approx(expected, rel=1e-12)
+        assert row["bearing_deg"] == pytest.approx(bearing, abs=1e-12)
+        assert row["distance_m"] == pytest.approx(math.hypot(d_row, d_col), rel=1e-15)
+        assert row["delay_s"] == pytest.approx(math.hypot(d_row, d_col) / expected, rel=1e-12)
+    assert bearings == sorted(bearings)  # clockwise from north, N first
+    by_offset = {tuple(row["offset"]): row for row in rows}
+    assert by_offset[(1, 0)]["compass"] == "S"
+    if count > 8:
+        assert by_offset[(2, 1)]["compass"] == "(+2,+1)"
+
+
+def test_the_eight_are_the_same_in_every_neighbourhood(capsys: pytest.CaptureFixture[str]) -> None:
+    """The compass eight of the 16 and 24 tables are the 8-neighbourhood's rows, bit for bit."""
+    tables = {}
+    for count in (8, 16, 24):
+        assert main([*PAPER, "--neighbourhood", str(count), "--json"]) == 0
+        tables[count] = {row["compass"]: row for row in json.loads(capsys.readouterr().out)["directions"]}
+    for count in (16, 24):
+        assert {name: tables[count][name] for name in tables[8]} == tables[8]
+
+
+def test_neighbourhood_table_prints_every_move(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main([*PAPER, "--neighbourhood", "24"]) == 0
+    out = capsys.readouterr().out
+    assert "(+2,+2)" in out and "(-1,+2)" in out and "distance (m)" in out
+    assert sum(1 for line in out.splitlines() if line.startswith(("N", "E", "S", "W", "("))) == 24
+
+
+@pytest.mark.parametrize("value", ["12", "4", "eight", "16.0", ""])
+def test_bad_neighbourhood_exits_2(value: str, capsys: pytest.CaptureFixture[str]) -> None:
+    with pytest.raises(SystemExit) as exit_info:
+        main([*PAPER, "--neighbourhood", value])
+    assert exit_info.value.code == 2
+    err = capsys.readouterr().err
+    assert "--neighbourhood" in err and "choose 8, 16, 24" in err

@@ -17,6 +17,7 @@ from rasterio.crs import CRS
 from rasterio.transform import Affine
 
 from firedevs.cli import forest_commands, main
+from firedevs.errors import ScenarioError
 from firedevs.forest.scenario import BUILTIN_SCENARIOS, Form, Grid, load_scenario
 from firedevs.forest.worker import FormRun
 
@@ -494,3 +495,102 @@ def test_compare_bad_landscape_starts_no_worker(tmp_path: Path) -> None:
     done = subprocess.run([str(FIREDEVS), "compare", str(directory / "scenario.toml")], capture_output=True,
                           text=True, timeout=120)  # fmt: skip
     assert done.returncode == 2 and "fuel layer" in done.stderr and "running the" not in done.stderr
+
+
+# --- --neighbourhood -------------------------------------------------------------------------------------
+
+# Until both forms run 16 and 24 neighbours (the front's and the coupled form's work), they refuse them.
+NEEDS_BOTH_FORMS_K = pytest.mark.skip(reason="both forms refuse neighbourhoods other than 8 until the front "
+                                             "and coupled branches with 16/24 support are merged")  # fmt: skip
+
+
+def _run_args(*argv: str) -> tuple:
+    """The scenario `firedevs run` would simulate for these arguments, and its warnings (nothing simulated)."""
+    from firedevs.cli import build_parser
+
+    return forest_commands._run_scenario(build_parser().parse_args(["run", *argv]))
+
+
+@pytest.mark.parametrize("command", [["run"], ["compare"], ["ensemble", "--runs", "2"]], ids=lambda c: c[0])
+@pytest.mark.parametrize("value", ["12", "0", "moore", "8.0"])
+def test_a_bad_neighbourhood_exits_2_before_anything(
+    tiny: Path, tmp_path: Path, command: list[str], value: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "out"
+    with pytest.raises(SystemExit) as caught:
+        outputs = ["--out", str(out)] if command[0] != "compare" else []
+        main([command[0], str(tiny), *command[1:], "--neighbourhood", value, *outputs])
+    assert caught.value.code == 2
+    err = capsys.readouterr().err
+    assert f"argument --neighbourhood: {value!r} is not a neighbourhood; choose 8, 16, 24" in err
+    assert not out.exists()
+
+
+def test_a_bad_neighbourhood_in_the_scenario_file_exits_2(tiny: Path, tmp_path: Path,
+                                                          capsys: pytest.CaptureFixture[str]) -> None:  # fmt: skip
+    tiny.write_text(TINY.replace("[run]\n", "[run]\nneighbourhood = 12\n"))
+    assert main(["run", str(tiny), "--out", str(tmp_path / "out")]) == 2
+    assert "[run] neighbourhood: must be one of 8, 16, 24" in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()
+
+
+def test_the_option_overrides_the_scenario_s_neighbourhood(tiny: Path) -> None:
+    """No option: the file's [run] neighbourhood (or 8); the option replaces it, and nothing else changes."""
+    assert _run_args(str(tiny))[0].neighbourhood == 8
+    tiny.write_text(TINY.replace("[run]\n", "[run]\nneighbourhood = 16\n"))
+    from_file = _run_args(str(tiny))[0]
+    assert from_file.neighbourhood == 16
+    for count in (8, 24):
+        overridden = _run_args(str(tiny), "--neighbourhood", str(count))[0]
+        assert overridden.neighbourhood == count
+        assert dataclasses.replace(overridden, neighbourhood=from_file.neighbourhood) == from_file
+    assert _run_args("paper-60", "--neighbourhood", "24")[0].neighbourhood == 24
+
+
+def test_the_neighbourhood_of_a_farsite_project(tmp_path: Path) -> None:
+    """`--farsite ... --neighbourhood 16`, and the [farsite] TOML form's [run] neighbourhood; a [farsite] scenario's
+    [run] takes nothing else (its times are the project's)."""
+    from .test_farsite_project import _project
+
+    files = _project(tmp_path)
+    project = ["--farsite", str(files["input"]), "--lcp", str(files["lcp"]), "--ignition", str(files["ignition"])]
+    assert _run_args(*project)[0].neighbourhood == 8
+    assert _run_args(*project, "--neighbourhood", "16")[0].neighbourhood == 16
+    toml = tmp_path / "fire.toml"
+    head = 'name = "tiny"\n[farsite]\ninput = "project.input"\nlcp = "land.lcp"\nignition = "ignition.shp"\n'
+    toml.write_text(head + "[run]\nneighbourhood = 24\n")
+    assert _run_args(str(toml))[0].neighbourhood == 24
+    assert load_scenario(toml).neighbourhood == 24
+    assert _run_args(str(toml), "--neighbourhood", "8")[0].neighbourhood == 8
+    toml.write_text(head + "[run]\nneighbourhood = 10\n")
+    with pytest.raises(ScenarioError, match=r"fire\.toml: \[run\] neighbourhood: must be one of 8, 16, 24"):
+        _run_args(str(toml))
+    toml.write_text(head + "[run]\nuntil_s = 60.0\n")
+    with pytest.raises(ScenarioError, match=r"\[run\] \(of a \[farsite\] scenario\): unknown key 'until_s' "
+                                            r"\(expected: neighbourhood\)"):  # fmt: skip
+        _run_args(str(toml))
+
+
+@NEEDS_BOTH_FORMS_K
+@pytest.mark.parametrize("count", [16, 24])
+def test_run_and_compare_with_a_larger_neighbourhood(tiny: Path, tmp_path: Path, count: int,
+                                                     capsys: pytest.CaptureFixture[str]) -> None:  # fmt: skip
+    """`run --neighbourhood K` simulates K (its scenario.toml says so, and its arrival times are the oracle's on K
+    moves, not the 8-neighbourhood's); `compare --neighbourhood K` finds both forms identical."""
+    from .oracle import arrival_times
+
+    out = tmp_path / "out"
+    assert main(["run", str(tiny), "--neighbourhood", str(count), "--out", str(out), "--quiet"]) == 0
+    ran = load_scenario(out / "scenario.toml")
+    assert ran.neighbourhood == count
+    with rasterio.open(out / "arrival_time.tif") as raster:
+        arrival = raster.read(1)
+    expected = arrival_times(ran)
+    np.testing.assert_array_equal(np.isnan(arrival), np.isnan(expected))
+    # Sums of the same delays in another order (tests/forest/test_oracle.py's RTOL).
+    np.testing.assert_allclose(arrival, expected, rtol=1e-9, atol=0.0)
+    eight = arrival_times(dataclasses.replace(ran, neighbourhood=8))
+    assert not np.allclose(arrival, eight, rtol=1e-3, equal_nan=True)  # K moves do change the fire
+    capsys.readouterr()
+    assert main(["compare", str(tiny), "--neighbourhood", str(count), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["identical"] is True

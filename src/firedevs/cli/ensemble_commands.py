@@ -9,6 +9,7 @@ import os
 import sys
 from pathlib import Path
 
+from firedevs.cli.fire_commands import add_neighbourhood_option
 from firedevs.forest.scenario import BUILTIN_SCENARIOS
 
 DEFAULT_OUT_ROOT = Path("firedevs-out")
@@ -45,12 +46,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         "(default: the CPUs available); not with --scheduler")
     parser.add_argument("--batch", type=int, default=DEFAULT_BATCH, metavar="B",
                         help="runs per task (default: %(default)s)")
+    add_neighbourhood_option(parser, None, "default: the scenario's [run] neighbourhood, else 8")
     parser.add_argument("--out", type=Path, metavar="DIR", help="output directory (default: firedevs-out/<scenario>-ensemble)")
     parser.add_argument("--view", action="store_true", help="also write report.html, the burn probability in a browser page")
     parser.set_defaults(func=_ensemble)
 
 
 def _ensemble(args: argparse.Namespace) -> int:
+    from firedevs.cli.forest_commands import with_neighbourhood
     from firedevs.ensemble import EnsembleError, EnsemblePlan, checkpoint_dir, run_ensemble
     from firedevs.forest.scenario import load_scenario
 
@@ -61,7 +64,7 @@ def _ensemble(args: argparse.Namespace) -> int:
     # The plan first: bad numbers are refused before the scenario's landscape is read.
     until = args.until
     plan_check = EnsemblePlan(args.runs, args.seed, until, args.batch)
-    scenario = load_scenario(args.scenario)
+    scenario = with_neighbourhood(load_scenario(args.scenario), args.neighbourhood)
     plan = EnsemblePlan(plan_check.runs, plan_check.seed, until if until is not None else scenario.until_s, args.batch)
     out_dir = args.out if args.out is not None else DEFAULT_OUT_ROOT / f"{scenario.name}-ensemble"
     workers = _default_workers() if args.workers is None else args.workers

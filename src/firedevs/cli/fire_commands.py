@@ -1,4 +1,5 @@
-"""`firedevs rothermel` (head fire and its 8-neighbour decomposition for one cell) and `firedevs fuels`."""
+"""`firedevs rothermel` (head fire and its decomposition onto a cell's 8, 16 or 24 neighbours) and `firedevs fuels`;
+`add_neighbourhood_option`, the `--neighbourhood` option of every command that takes one."""
 
 from __future__ import annotations
 
@@ -13,10 +14,14 @@ from firedevs.fire import (
     FireInputError,
     FuelMoisture,
     HerbaceousTransfer,
+    Neighbourhood,
     SpreadOptions,
     WindHeight,
     WindLimit,
     neighbour_angles_deg,
+    neighbour_bearings_deg,
+    neighbour_distances_m,
+    neighbour_offsets,
     surface_fire,
 )
 from firedevs.fire.ellipse import neighbour_delays
@@ -52,14 +57,40 @@ class CommandInputError(FireInputError):
     """A fire input error restated with the command-line flag at fault."""
 
 
+def _neighbourhood(text: str) -> Neighbourhood:
+    counts = ", ".join(str(int(member)) for member in Neighbourhood)
+    try:
+        return Neighbourhood(int(text))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a neighbourhood; choose {counts} (the cells a burning "
+                                         "cell spreads to)") from None  # fmt: skip
+
+
+def add_neighbourhood_option(parser: argparse.ArgumentParser, default: Neighbourhood | None, what: str) -> None:
+    """``--neighbourhood {8,16,24}``: ``args.neighbourhood`` is a `Neighbourhood`, or ``default`` when not given
+    (None: keep the scenario's own). A bad value exits with status 2 and says what is expected."""
+    parser.add_argument("--neighbourhood", type=_neighbourhood, default=default, metavar="{8,16,24}",
+                        help=f"the cells a burning cell spreads to: 8 (Moore, the spec's), 16 (and the knight's "
+                        f"moves), 24 (the 5 x 5 square) ({what})")  # fmt: skip
+
+
+def compass_name(d_row: int, d_col: int) -> str:
+    """A move's name: the compass point of one of the 8 (N, NE, ...), else its offset (row +south, col +east)
+    written as ``(-2,+1)``."""
+    if max(abs(d_row), abs(d_col)) == 1:
+        return COMPASS[neighbour_offsets().index((d_row, d_col))]
+    return f"({d_row:+d},{d_col:+d})"
+
+
 def register(subparsers: argparse._SubParsersAction) -> None:
     """Add the `rothermel` and `fuels` sub-commands."""
     rothermel = subparsers.add_parser(
         "rothermel",
-        help="surface fire spread of one cell and its 8-neighbour decomposition",
+        help="surface fire spread of one cell and its decomposition onto its 8, 16 or 24 neighbours",
         description="Rothermel (1972) head-fire spread with behave's wind-slope combination, then the spec's "
-        "elliptical decomposition onto the 8 neighbours of a 1 m cell.  Directions are degrees clockwise "
-        "from north; the wind is the direction it blows FROM; the aspect is the direction the slope faces.",
+        "elliptical decomposition onto the neighbours of a 1 m cell (8 by default; --neighbourhood 16 or 24).  "
+        "Directions are degrees clockwise from north; the wind is the direction it blows FROM; the aspect is "
+        "the direction the slope faces.",
     )
     rothermel.add_argument("--fuel", type=int, required=True, help="fuel model code: 1-13, 91-99 or 101-204")
     rothermel.add_argument("--m1h", type=float, required=True, help="1-h dead fuel moisture, fraction (0.03 = 3 %%)")
@@ -98,6 +129,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="cured fraction of a dynamic model's live herbs: Scott and Burgan's (2005) line, or BehavePlus's "
         "rounded 1.333 - 1.11 M (default: %(default)s)",
     )
+    add_neighbourhood_option(rothermel, Neighbourhood.MOORE_8, "default: 8")
     rothermel.add_argument("--json", action="store_true", help="print one JSON object instead of a table")
     rothermel.set_defaults(func=_run_rothermel)
 
@@ -122,11 +154,13 @@ def _run_rothermel(args: argparse.Namespace) -> int:
     print(f"effective wind speed  {report['effective_wind_mps']:.3f} m/s{limited}")
     print(f"length-to-breadth     {report['length_to_breadth']:.3f}")
     print()
-    print(f"{'to':<4}{'theta (deg)':>12}{'rate (m/s)':>12}{'% of max':>10}{'delay 1 m cell (s)':>20}")
+    print(f"{'to':<9}{'bearing':>8}{'theta (deg)':>12}{'distance (m)':>13}{'rate (m/s)':>12}{'% of max':>10}"
+          f"{'delay 1 m cell (s)':>20}")  # fmt: skip
     for row in report["directions"]:
         percent = 100.0 * row["ros_mps"] / report["ros_max_mps"] if report["ros_max_mps"] > 0.0 else 0.0
         delay = "inf" if row["delay_s"] is None else f"{row['delay_s']:.2f}"
-        print(f"{row['compass']:<4}{row['theta_deg']:>12.1f}{row['ros_mps']:>12.4f}{percent:>10.2f}{delay:>20}")
+        print(f"{row['compass']:<9}{row['bearing_deg']:>8.2f}{row['theta_deg']:>12.1f}{row['distance_m']:>13.4f}"
+              f"{row['ros_mps']:>12.4f}{percent:>10.2f}{delay:>20}")  # fmt: skip
     return 0
 
 
@@ -146,9 +180,12 @@ def _rothermel_report(args: argparse.Namespace) -> dict:
         herbaceous_transfer=HerbaceousTransfer(args.herb_transfer),
     )
     fire = surface_fire(args.fuel, moisture, args.wind, args.wind_from, args.slope, args.aspect, options)
-    rates = fire.neighbour_rates()
-    delays = neighbour_delays(rates, _CELL_SIDE_M)
-    thetas = neighbour_angles_deg(fire.direction_deg)
+    neighbourhood = args.neighbourhood
+    rates = fire.neighbour_rates(neighbourhood)
+    delays = neighbour_delays(rates, _CELL_SIDE_M, neighbourhood)
+    thetas = neighbour_angles_deg(fire.direction_deg, neighbourhood)
+    bearings = neighbour_bearings_deg(neighbourhood)
+    distances = neighbour_distances_m(_CELL_SIDE_M, neighbourhood)
     return {
         "ros_max_mps": fire.ros_max_mps,
         "direction_deg": fire.direction_deg,
@@ -156,15 +193,21 @@ def _rothermel_report(args: argparse.Namespace) -> dict:
         "midflame_wind_mps": fire.midflame_wind_mps,
         "wind_limited": fire.wind_limited,
         "length_to_breadth": fire.length_to_breadth,
+        "neighbourhood": int(neighbourhood),
         "directions": [
             {
-                "compass": compass,
+                "compass": compass_name(d_row, d_col),
+                "offset": [d_row, d_col],
+                "bearing_deg": float(bearing),
+                "distance_m": float(distance),
                 "theta_deg": float(theta),
                 "ros_mps": float(rate),
                 # JSON has no infinity: a cell that never ignites has a null delay.
                 "delay_s": float(delay) if np.isfinite(delay) else None,
             }
-            for compass, theta, rate, delay in zip(COMPASS, thetas, rates, delays, strict=True)
+            for (d_row, d_col), bearing, distance, theta, rate, delay in zip(
+                neighbour_offsets(neighbourhood), bearings, distances, thetas, rates, delays, strict=True
+            )
         ],
     }
 

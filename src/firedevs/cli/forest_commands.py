@@ -4,6 +4,7 @@ process) and `firedevs scenarios` / `firedevs scenario show` (the built-in scena
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import math
 import sys
@@ -14,8 +15,9 @@ from pathlib import Path
 import numpy as np
 
 from firedevs.cli._progress import progress_bar
+from firedevs.cli.fire_commands import add_neighbourhood_option
 from firedevs.errors import InvalidInputError
-from firedevs.fire import DeadMoistureModel
+from firedevs.fire import DeadMoistureModel, Neighbourhood
 from firedevs.forest.farsite_project import farsite_scenario, load_scenario_with_warnings
 from firedevs.forest.outputs import check_output_dir, describe_output, format_table, write_outputs
 from firedevs.forest.scenario import BUILTIN_SCENARIOS, Form, Scenario, load_scenario, scenario_to_toml
@@ -71,6 +73,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="atomic: the cell space closed under coupling into one atomic model; coupled: one atomic model "
         "per cell (default: atomic)",
     )  # fmt: skip
+    add_neighbourhood_option(run, None, "default: the scenario's [run] neighbourhood, else 8")
     run.add_argument("--out", type=Path, metavar="DIR", help="output directory (default: firedevs-out/<scenario>-<form>)")
     run.add_argument("--quiet", action="store_true",
                      help="no progress bar and no list of the files written, only the table")  # fmt: skip
@@ -85,6 +88,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "memory and the coupled/atomic ratios (the spec's Tables 1 and 2).  Exit status 1 if they disagree.",
     )
     compare.add_argument("scenario", nargs="?", default=DEFAULT_SCENARIO, help=scenario_help)
+    add_neighbourhood_option(compare, None, "default: the scenario's [run] neighbourhood, else 8")
     compare.add_argument("--json", action="store_true", help="print only one JSON object")
     compare.add_argument("--view", type=Path, metavar="FILE.html", help="also write the comparison as a browser page")
     compare.set_defaults(func=_compare)
@@ -97,6 +101,13 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     show = actions.add_parser("show", help="print a scenario (built-in or file, checked) as TOML")
     show.add_argument("name", help=f"a built-in name ({builtins}) or a scenario TOML file")
     show.set_defaults(func=_show_scenario)
+
+
+def with_neighbourhood(scenario: Scenario, neighbourhood: Neighbourhood | None) -> Scenario:
+    """The scenario with ``--neighbourhood`` in place of its own, when given."""
+    if neighbourhood is None or neighbourhood is scenario.neighbourhood:
+        return scenario
+    return dataclasses.replace(scenario, neighbourhood=neighbourhood)
 
 
 def _run(args: argparse.Namespace) -> int:
@@ -132,13 +143,16 @@ def _run_scenario(args: argparse.Namespace) -> tuple[Scenario, tuple[str, ...]]:
         given += ["--barrier"] if args.barrier else []
         if given:
             raise InvalidInputError(f"{', '.join(given)}: only with --farsite FILE.input")
-        return load_scenario_with_warnings(args.scenario if args.scenario is not None else DEFAULT_SCENARIO)
+        source = args.scenario if args.scenario is not None else DEFAULT_SCENARIO
+        scenario, warnings = load_scenario_with_warnings(source)
+        return with_neighbourhood(scenario, args.neighbourhood), warnings
     if args.scenario is not None:
         raise InvalidInputError(f"give a scenario ({args.scenario!r}) or --farsite, not both")
     if args.lcp is None:
         raise InvalidInputError("--farsite needs the project's landscape: --lcp FILE.lcp")
     built = farsite_scenario(args.farsite, lcp=args.lcp, ignition=args.ignition, barriers=args.barrier,
-                             dead_moisture=DeadMoistureModel(args.dead_moisture))  # fmt: skip
+                             dead_moisture=DeadMoistureModel(args.dead_moisture),
+                             neighbourhood=args.neighbourhood or Neighbourhood.MOORE_8)  # fmt: skip
     return built.scenario, built.warnings
 
 
@@ -174,7 +188,8 @@ def _ratio(numerator: float | None, denominator: float | None) -> float | None:
 
 
 def _compare(args: argparse.Namespace) -> int:
-    scenario = load_scenario(args.scenario)  # a bad scenario fails here, before any worker starts
+    # A bad scenario fails here, before any worker starts.
+    scenario = with_neighbourhood(load_scenario(args.scenario), args.neighbourhood)
     runs: dict[Form, FormRun] = {}
     with tempfile.TemporaryDirectory(prefix="firedevs-compare-") as temporary:
         root = Path(temporary)

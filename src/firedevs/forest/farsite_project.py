@@ -14,7 +14,9 @@ What is taken from the project's own files, nothing fitted (see docs/farsite.md)
   is over-stated by up to 2.9 %); an interval longer than ``FARSITE_TIMESTEP`` (or than the conditioning's
   hour) is split into pieces no longer than that, each with its own moistures;
 - ignitions: the cells the ignition file's features touch (`PolygonCells.TOUCHED`, what FARSITE's arrival
-  grids show), lit at time 0; barriers: the cells a barrier touches become nonflammable (`barrier_mask`).
+  grids show), lit at time 0; barriers: the cells a barrier touches become nonflammable (`barrier_mask`),
+  which no move of the 8, 16 or 24 neighbourhood crosses (the move-path rule, `forest.spread.move_paths`);
+- the neighbourhood is firedevs' own choice (FARSITE's front is a vector one): 8 unless asked for.
 
 What the model does not do (`FarsiteProject.ignored`: spotting, crown fire, acceleration, ...) is returned
 as warnings for the caller to print, never dropped.
@@ -35,7 +37,7 @@ from typing import Any
 import numpy as np
 
 from firedevs.errors import DataFileError, ScenarioError
-from firedevs.fire import DeadMoistureModel, FuelMoisture, MoistureSite, condition_dead_moistures
+from firedevs.fire import DeadMoistureModel, FuelMoisture, MoistureSite, Neighbourhood, condition_dead_moistures
 from firedevs.forest.scenario import (
     BUILTIN_SCENARIOS,
     MOISTURE_MODEL_KEY,
@@ -46,6 +48,7 @@ from firedevs.forest.scenario import (
     _check_keys,
     _choice,
     _landscape_from,
+    _neighbourhood,
     _path,
     load_scenario,
     read_scenario_document,
@@ -66,7 +69,9 @@ _LCP_LATITUDE_OFFSET = 8
 _ONE_SITE_RELIEF_M = 200.0
 
 _FARSITE_KEYS = (("input",), ("lcp", "ignition"))
-_FARSITE_TOP = ("name", "farsite", "moisture", "barrier", "landscape")
+_FARSITE_TOP = ("name", "farsite", "moisture", "barrier", "landscape", "run")
+#: What a [farsite] scenario's [run] may say: the project gives the times, firedevs chooses the neighbourhood.
+_FARSITE_RUN_KEYS = ("neighbourhood",)
 
 
 @dataclass(frozen=True)
@@ -150,9 +155,11 @@ def farsite_scenario(
     barriers: Sequence[str | Path] = (),
     dead_moisture: DeadMoistureModel = DeadMoistureModel.FARSITE_NELSON_2000,
     name: str | None = None,
+    neighbourhood: Neighbourhood = Neighbourhood.MOORE_8,
 ) -> FarsiteRun:
     """The scenario of a FARSITE project: its inputs file, its landscape (an `.lcp` file, or a landscape read
-    otherwise), its ignition file (default: the inputs file's ``FARSITE_IGNITION_FILE``) and barriers."""
+    otherwise), its ignition file (default: the inputs file's ``FARSITE_IGNITION_FILE``) and barriers, run on
+    ``neighbourhood``."""
     project = read_farsite_input(input_path)
     if landscape is None:
         if lcp is None:
@@ -204,6 +211,7 @@ def farsite_scenario(
         report_times_s=report_times,
         landscape=landscape,
         wind_height=stream.wind_height,
+        neighbourhood=neighbourhood,
     )
     return FarsiteRun(scenario, project, dead_moisture, tuple(warnings))
 
@@ -253,7 +261,8 @@ def load_scenario_with_warnings(source: str | os.PathLike[str]) -> tuple[Scenari
 
 
 def farsite_run_from_document(document: Mapping[str, Any], base_dir: Path) -> FarsiteRun:
-    """[farsite] input, lcp, ignition; optional [moisture] model, [[barrier]] path, [landscape] for lcp."""
+    """[farsite] input, lcp, ignition; optional [moisture] model, [[barrier]] path, [landscape] for lcp,
+    [run] neighbourhood."""
     _check_keys("scenario", document, ("name", "farsite"), _FARSITE_TOP[2:])
     table = document["farsite"]
     if not isinstance(table, dict):
@@ -266,6 +275,12 @@ def farsite_run_from_document(document: Mapping[str, Any], base_dir: Path) -> Fa
     model = DeadMoistureModel(_choice(f"[moisture] {MOISTURE_MODEL_KEY}",
                                       moisture.get(MOISTURE_MODEL_KEY, DeadMoistureModel.FARSITE_NELSON_2000.value),
                                       tuple(m.value for m in DeadMoistureModel)))  # fmt: skip
+    run = document.get("run", {})
+    if not isinstance(run, dict):
+        raise ScenarioError(f"run: must be a table [run], got {type(run).__name__}")
+    # The project's own files give the times and report times; only the neighbourhood is firedevs' choice.
+    _check_keys("[run] (of a [farsite] scenario)", run, (), _FARSITE_RUN_KEYS)
+    neighbourhood = _neighbourhood("[run] neighbourhood", run.get("neighbourhood", Neighbourhood.MOORE_8))
     if ("lcp" in table) == ("landscape" in document):
         raise ScenarioError("[farsite]: give the landscape either as [farsite] lcp or as a [landscape] table")
     landscape = _landscape_from(document, base_dir) if "landscape" in document else None
@@ -281,4 +296,5 @@ def farsite_run_from_document(document: Mapping[str, Any], base_dir: Path) -> Fa
         barriers=barriers,
         dead_moisture=model,
         name=document["name"],
+        neighbourhood=neighbourhood,
     )

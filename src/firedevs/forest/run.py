@@ -12,14 +12,21 @@ from typing import Protocol
 import numpy as np
 
 from firedevs.devs import INFINITY, Coupled, Simulator
-from firedevs.fire import FuelMoisture
+from firedevs.fire import FuelMoisture, Neighbourhood
 from firedevs.forest import _front
 from firedevs.forest.cell import Ash, Burning, ForestCellSpace, Nonflammable, build_coupled_model
 from firedevs.forest.cellspace import CellSpaceState, ForestCellSpaceAtomic, TimePrecision, build_atomic_model
 from firedevs.forest.result import CellPhase, FireResult, burning_phase
 from firedevs.forest.scenario import Form, Grid, Ignition, Scenario, Terrain, WeatherEntry
 
-_BURNING_BY_SENT = np.array([burning_phase(n) for n in range(9)], dtype=np.uint8)
+
+def burning_phases(neighbourhood: Neighbourhood) -> np.ndarray:
+    """The map phase of a burning cell by the number of its K ignition messages sent (0 to K), uint8: the
+    spec's five sub-phases are of 8 messages (section 5.1), so with 16 or 24 neighbours n sent of K counts
+    as floor(8 n / K) of 8 (the same share of the cell's messages); the 8-neighbourhood's own table."""
+    count = int(neighbourhood)
+    return np.array([burning_phase(sent * 8 // count) for sent in range(count + 1)], dtype=np.uint8)
+
 #: Steps of the simulator between two looks at the progress bar: enough that the look costs nothing.
 PROGRESS_SLICE_STEPS = 2000
 #: Counting the burned cells for the bar may take at most this share of the run's wall time (the coupled
@@ -38,8 +45,9 @@ class Progress(Protocol):
 class _CoupledReader:
     """Reads arrival times and map phases off the ForestCell states of the coupled form."""
 
-    def __init__(self, space: ForestCellSpace) -> None:
+    def __init__(self, space: ForestCellSpace, neighbourhood: Neighbourhood) -> None:
         self.space = space
+        self.burning_by_sent = burning_phases(neighbourhood)
 
     def arrival(self) -> np.ndarray:
         arrival = np.full(len(self.space.cells), np.nan)
@@ -56,7 +64,7 @@ class _CoupledReader:
             state = cell.state
             kind = type(state)
             if kind is Burning:
-                phases[k] = burning_phase(state.messages_sent())
+                phases[k] = self.burning_by_sent[state.messages_sent()]
             elif kind is Ash:
                 phases[k] = CellPhase.ASH
             elif kind is Nonflammable:
@@ -74,8 +82,9 @@ class _CoupledReader:
 class _AtomicReader:
     """Reads arrival times and map phases off the ForestCellSpace atomic's arrays."""
 
-    def __init__(self, space: ForestCellSpaceAtomic) -> None:
+    def __init__(self, space: ForestCellSpaceAtomic, neighbourhood: Neighbourhood) -> None:
         self.space = space
+        self.burning_by_sent = burning_phases(neighbourhood)
 
     @property
     def state(self) -> CellSpaceState:
@@ -92,7 +101,7 @@ class _AtomicReader:
         phases = np.zeros(state.phase.shape, dtype=np.uint8)
         phases[state.phase == _front.NONFLAMMABLE] = CellPhase.NONFLAMMABLE
         phases[state.phase == _front.ASH] = CellPhase.ASH
-        phases[cells] = _BURNING_BY_SENT[sent]
+        phases[cells] = self.burning_by_sent[sent]
         return phases
 
     def end_time(self, time_s: float) -> float:
@@ -106,9 +115,9 @@ def build_model(scenario: Scenario, form: Form, precision: TimePrecision = TimeP
     """The fire model of ``scenario`` in ``form``, and a reader of its cells."""
     if form is Form.COUPLED:
         top, space = build_coupled_model(scenario)
-        return top, _CoupledReader(space)
+        return top, _CoupledReader(space, scenario.neighbourhood)
     top, atomic = build_atomic_model(scenario, precision)
-    return top, _AtomicReader(atomic)
+    return top, _AtomicReader(atomic, scenario.neighbourhood)
 
 
 class _ProgressFeed:
