@@ -473,3 +473,119 @@ def test_generated_landscapes_atomic(scenario: Scenario) -> None:
 @given(scenario=landscapes.heterogeneous_scenarios(max_side=24))
 def test_generated_landscapes_coupled(scenario: Scenario) -> None:
     assert_matches_oracle(scenario, Form.COUPLED)
+
+
+# --- The oracle's larger neighbourhoods, against closed forms ----------------------------------------------------
+# On a uniform calm flat landscape every move spreads at the same rate R, so the earliest arrival at a cell is
+# its distance in the metric whose unit ball is the convex hull of the moves, over R: a sum of the two moves
+# that bracket the cell's bearing. Written out here by hand for each neighbourhood.
+
+
+def _calm_rate_mps(fuel: int) -> float:
+    """The calm flat spread rate of ``fuel`` (m/s), the same toward every move (lw = 1)."""
+    rate = surface_fire(fuel, MOISTURE, 0.0, 0.0, 0.0, 0.0).ros_max_mps
+    assert rate > 0.0
+    return rate
+
+
+def _hull_distance_in_sides(d_row: int, d_col: int, count: int) -> float:
+    """Length of the cheapest sum of moves reaching (d_row, d_col) on a uniform calm landscape, in cell sides.
+    8: the octile distance (a - b) + b sqrt 2. 16 and 24 (whose extra moves (0, 2), (2, 2) are two of the 8 in a
+    line, never shorter): b knight's moves and a - 2b axis moves when a >= 2b, else (a - b) knight's moves and
+    2b - a diagonals, with a >= b the larger and smaller of |d_row|, |d_col|."""
+    a, b = max(abs(d_row), abs(d_col)), min(abs(d_row), abs(d_col))
+    if count == 8:
+        return (a - b) + b * math.sqrt(2.0)
+    if a >= 2 * b:
+        return b * math.sqrt(5.0) + (a - 2 * b)
+    return (a - b) * math.sqrt(5.0) + (2 * b - a) * math.sqrt(2.0)
+
+
+@pytest.mark.parametrize("count", [8, 16, 24])
+def test_oracle_knight_s_move_on_a_calm_flat_landscape(count: int) -> None:
+    """A knight's-move cell (1, 2) from the ignition is reached after sqrt(5) sides / R with 16 or 24 neighbours,
+    after 1 + sqrt(2) sides / R (one axis step and one diagonal) with 8: an oracle that ignored the larger
+    neighbourhood, or took the knight's move to be one cell long, fails."""
+    side = 3.0
+    scenario = replace(uniform(15, 15, cell_size_m=side), neighbourhood=count)
+    rate = _calm_rate_mps(1)
+    arrival = arrival_times(scenario)
+    sides = math.sqrt(5.0) if count > 8 else 1.0 + math.sqrt(2.0)
+    for d_row, d_col in ((1, 2), (-2, 1), (2, -1), (-1, -2)):
+        # Calm and flat, eq. 3 gives lw = 1 up to rounding: the rates of the moves agree to a few ulps.
+        assert arrival[7 + d_row, 7 + d_col] == pytest.approx(sides * side / rate, rel=1e-12)
+
+
+@pytest.mark.parametrize("count", [8, 16, 24])
+def test_oracle_calm_flat_times_are_the_hull_distances(count: int) -> None:
+    """Every cell of a 17 x 17 calm flat grid, lit at its centre, against `_hull_distance_in_sides` / R."""
+    side = 2.0
+    scenario = replace(uniform(17, 17, cell_size_m=side, fuel=3), neighbourhood=count)
+    rate = _calm_rate_mps(3)
+    rows, cols = np.mgrid[0:17, 0:17]
+    expected = np.vectorize(lambda r, c: _hull_distance_in_sides(r - 8, c - 8, count))(rows, cols) * side / rate
+    # Sums of up to ~10 delays, each rate a few ulps from R: 1e-12 relative.
+    np.testing.assert_allclose(arrival_times(scenario), expected, rtol=1e-12, atol=1e-12)
+
+
+@pytest.mark.parametrize("wind", [(0.0, 0.0), (3.0, 250.0), (6.0, 33.0)], ids=str)
+def test_oracle_24_equals_16_on_a_uniform_landscape(wind: tuple[float, float]) -> None:
+    """The 24-neighbourhood adds (0, 2)-like and (2, 2)-like moves: twice an 8-move along its own bearing, at the
+    same rate on a uniform landscape, so never earlier than the two steps. Its times must equal the 16's
+    (up to the order of the additions); an oracle giving those moves a wrong length or rate differs."""
+    base = uniform(21, 19, wind=wind, slope=(12.0, 300.0), cell_size_m=5.0)
+    sixteen = arrival_times(replace(base, neighbourhood=16))
+    twenty_four = arrival_times(replace(base, neighbourhood=24))
+    np.testing.assert_allclose(twenty_four, sixteen, rtol=1e-12)
+    eight = arrival_times(base)
+    assert not np.allclose(sixteen, eight, rtol=1e-6)  # the knight's moves do change the fire
+
+
+def test_oracle_head_fire_along_a_knight_s_ray() -> None:
+    """A head fire pointing exactly along the knight's move (2, 1) (bearing 153.43 degrees, a wind from 333.43
+    on flat ground): the cell (2k, k) is reached after k sqrt(5) sides / R_max with 16 neighbours (k head-on
+    moves); with 8 the path is k axis steps and k diagonals, each off the head, so later."""
+    bearing = math.degrees(math.atan2(1.0, -2.0))  # toward +2 rows (south) and +1 column (east)
+    side = 1.0
+    scenario = uniform(23, 13, wind=(2.5, (bearing + 180.0) % 360.0), cell_size_m=side, ignition=(1, 1, 0.0))
+    fire = surface_fire(1, MOISTURE, 2.5, (bearing + 180.0) % 360.0, 0.0, 0.0)
+    assert fire.direction_deg == pytest.approx(bearing, abs=1e-9)
+    sixteen = arrival_times(replace(scenario, neighbourhood=16))
+    eight = arrival_times(scenario)
+    for k in range(1, 11):
+        # k additions of the same delay, each rate within ~1e-13 of R_max (the direction's rounding).
+        assert sixteen[1 + 2 * k, 1 + k] == pytest.approx(k * math.sqrt(5.0) * side / fire.ros_max_mps, rel=1e-11)
+        assert eight[1 + 2 * k, 1 + k] > 1.05 * sixteen[1 + 2 * k, 1 + k]
+
+
+@pytest.mark.parametrize("count", [16, 24])
+def test_oracle_a_one_cell_barrier_closes_the_knight_s_moves_across_it(count: int) -> None:
+    """One nonflammable cell east of the ignition lies on the knight's moves (0, 0) -> (1, 2) and (-1, 2) (their
+    segments cross it): the cells they lead to are then reached by a diagonal and an axis step, 1 + sqrt(2)
+    sides / R, not sqrt(5). A knight's move that only looks at its ends (jumping the barrier) fails; the
+    knight's moves whose segment does not cross it, (2, 1) and (-2, 1), stay open."""
+    side = 1.0
+    scenario = replace(uniform(15, 15, cell_size_m=side, nonflammable=((7, 8),)), neighbourhood=count)
+    rate = _calm_rate_mps(1)
+    arrival = arrival_times(scenario)
+    assert np.isnan(arrival[7, 8])
+    for d_row in (1, -1):
+        assert arrival[7 + d_row, 9] == pytest.approx((1.0 + math.sqrt(2.0)) * side / rate, rel=1e-12)
+    for d_row in (2, -2):
+        assert arrival[7 + d_row, 8] == pytest.approx(math.sqrt(5.0) * side / rate, rel=1e-12)
+    # East of the barrier, two cells on: (0, 2) passes through the barrier (closed), so two diagonals round it.
+    assert arrival[7, 9] == pytest.approx(2.0 * math.sqrt(2.0) * side / rate, rel=1e-12)
+
+
+def test_oracle_move_paths_agree_with_the_rational_crossings() -> None:
+    """The oracle's sampled crossings are `firedevs.gis.move_path_cells`' exact ones (two methods, one answer),
+    and its moves are the fire package's in the same order."""
+    from firedevs.fire import Neighbourhood, neighbour_offsets
+    from firedevs.gis import move_path_cells
+
+    from .oracle import crossed_cells, moves
+
+    for neighbourhood in Neighbourhood:
+        assert moves(neighbourhood) == neighbour_offsets(neighbourhood)
+        for d_row, d_col in moves(neighbourhood):
+            assert set(crossed_cells(d_row, d_col)) == set(move_path_cells(d_row, d_col))
