@@ -1,13 +1,15 @@
 """FARSITE's flatland runs, run by firedevs from the projects' own files and compared with FARSITE's arrival grids.
 
-    python -m benchmarks.farsite_flatland [--data DIR] [--dead-moisture farsite-nelson-2000|none] [--picture PNG]
+    python -m benchmarks.farsite_flatland [--data DIR] [--dead-moisture farsite-nelson-2000|none]
+                                          [--neighbourhood 8 16 24] [--picture PNG]
 
 For each of the four runs in ``<data>/farsite-flatland`` (steady 3 mph from 0 and 60 degrees, clockwise winds
-turning every 1 h and every 3 h) the scenario is built by `firedevs.forest.farsite_project.farsite_scenario`
-from the run's ``.input``, ``flatland.lcp`` and the ignition shapefile (nothing fitted), simulated in the
-atomic form, and compared hour by hour with FARSITE's ``*_ArrivalTime.asc``: Sorensen index of the burned
-areas, mean (ours - FARSITE's) and 90th percentile of the absolute arrival-time difference. ``--picture``
-draws ours and FARSITE's hourly perimeters side by side for each run.
+turning every 1 h and every 3 h) and each neighbourhood asked for (default 8, 16 and 24) the scenario is built
+by `firedevs.forest.farsite_project.farsite_scenario` from the run's ``.input``, ``flatland.lcp`` and the
+ignition shapefile (nothing fitted), simulated in the atomic form, and compared hour by hour with FARSITE's
+``*_ArrivalTime.asc``: Sorensen index of the burned areas, mean (ours - FARSITE's) and 90th percentile of the
+absolute arrival-time difference. ``--picture`` draws our hourly perimeters for each neighbourhood above
+FARSITE's, run by run.
 """
 
 from __future__ import annotations
@@ -20,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
-from firedevs.fire import DeadMoistureModel
+from firedevs.fire import DeadMoistureModel, Neighbourhood
 from firedevs.forest.compare import HourAgreement, hourly_agreement
 from firedevs.forest.farsite_project import farsite_scenario
 from firedevs.forest.run import simulate
@@ -52,60 +54,91 @@ class RunComparison:
     hours: list[HourAgreement]
     arrival_s: np.ndarray
     farsite: AsciiGrid
+    neighbourhood: Neighbourhood = Neighbourhood.MOORE_8
 
 
-def compare_run(flatland: Path, label: str, stem: str, outputs: str, dead_moisture: DeadMoistureModel) -> RunComparison:
+def compare_run(flatland: Path, label: str, stem: str, outputs: str, dead_moisture: DeadMoistureModel,
+                neighbourhood: Neighbourhood = Neighbourhood.MOORE_8) -> RunComparison:  # fmt: skip
     """One run: built from the project's files, simulated, compared with FARSITE's arrival grid."""
     inputs = flatland / "inputs"
     built = farsite_scenario(inputs / f"{stem}.input", lcp=inputs / "flatland.lcp",
-                             ignition=inputs / "flatland_centerIgnit.shp", dead_moisture=dead_moisture)  # fmt: skip
+                             ignition=inputs / "flatland_centerIgnit.shp", dead_moisture=dead_moisture,
+                             neighbourhood=neighbourhood)  # fmt: skip
     scenario = built.scenario
     result = simulate(scenario, Form.ATOMIC)
     theirs = read_ascii_grid(flatland / "outputs" / outputs / f"{outputs}_ArrivalTime.asc")
     hours = hourly_agreement(result.arrival_time_s, scenario.georeference(), theirs, scenario.report_times_s)
-    return RunComparison(label, hours, result.arrival_time_s, theirs)
+    return RunComparison(label, hours, result.arrival_time_s, theirs, neighbourhood)
 
 
-def compare_all(flatland: Path, dead_moisture: DeadMoistureModel) -> list[RunComparison]:
-    return [compare_run(flatland, *run, dead_moisture) for run in RUNS]
+def compare_all(flatland: Path, dead_moisture: DeadMoistureModel,
+                neighbourhood: Neighbourhood = Neighbourhood.MOORE_8) -> list[RunComparison]:  # fmt: skip
+    return [compare_run(flatland, *run, dead_moisture, neighbourhood) for run in RUNS]
 
 
 def table(runs: list[RunComparison]) -> str:
-    """A Markdown table: one row per run and hour."""
-    lines = ["| run | hour | Sorensen | cells ours / FARSITE | mean diff (min) | p90 abs diff (min) |",
-             "| --- | --- | --- | --- | --- | --- |"]  # fmt: skip
-    for run in runs:
-        for hour in run.hours:
-            lines.append(f"| {run.label} | {hour.time_s / 3600:g} | {hour.sorensen:.3f} | "
-                         f"{hour.ours_cells} / {hour.theirs_cells} | {hour.mean_difference_min:+.1f} | "
-                         f"{hour.p90_abs_difference_min:.1f} |")  # fmt: skip
+    """A Markdown table: one row per run and hour, the neighbourhoods side by side (as given, in order)."""
+    counts = sorted({int(run.neighbourhood) for run in runs})
+    by = {(run.label, int(run.neighbourhood)): run for run in runs}
+    labels = list(dict.fromkeys(run.label for run in runs))
+
+    def each(what: str) -> str:
+        return " | ".join(f"{what} {k}" for k in counts)
+
+    header = f"| run | hour | {each('Sorensen')} | FARSITE cells | {each('cells')} | {each('mean diff')} | " \
+             f"{each('p90 diff')} |"  # fmt: skip
+    lines = [header, "| " + " | ".join("---" for _ in header.split("|")[1:-1]) + " |"]
+    for label in labels:
+        first = by[(label, counts[0])]
+        for index, hour in enumerate(first.hours):
+            cells = [by[(label, k)].hours[index] for k in counts]
+            lines.append(
+                f"| {label} | {hour.time_s / 3600:g} | " + " | ".join(f"{h.sorensen:.3f}" for h in cells)
+                + f" | {hour.theirs_cells} | " + " | ".join(str(h.ours_cells) for h in cells) + " | "
+                + " | ".join(f"{h.mean_difference_min:+.1f}" for h in cells) + " | "
+                + " | ".join(f"{h.p90_abs_difference_min:.1f}" for h in cells) + " |"
+            )  # fmt: skip
     return "\n".join(lines)
 
 
 def picture(runs: list[RunComparison], path: Path) -> None:
-    """Ours and FARSITE's hourly perimeters (contours of the arrival times at each hour), run by run."""
+    """Our hourly perimeters (contours of the arrival times at each hour) for each neighbourhood, and FARSITE's
+    below them, run by run (one column per run)."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    figure, axes = plt.subplots(2, len(runs), figsize=(4 * len(runs), 8), squeeze=False)
-    for column, run in enumerate(runs):
-        a, _, c, _, e, f = run.farsite.georef.transform
-        rows, cols = run.arrival_s.shape
+    counts = sorted({int(run.neighbourhood) for run in runs})
+    labels = list(dict.fromkeys(run.label for run in runs))
+    by = {(run.label, int(run.neighbourhood)): run for run in runs}
+    figure, axes = plt.subplots(len(counts) + 1, len(labels), figsize=(4 * len(labels), 4 * (len(counts) + 1)),
+                                squeeze=False)  # fmt: skip
+    for column, label in enumerate(labels):
+        first = by[(label, counts[0])]
+        a, _, c, _, e, f = first.farsite.georef.transform
+        rows, cols = first.arrival_s.shape
         extent = (c, c + a * cols, f + e * rows, f)
-        hours = [h.time_s / 60.0 for h in run.hours]
-        for row, (name, minutes) in enumerate((("firedevs", run.arrival_s / 60.0), ("FARSITE", run.farsite.values))):
+        hours = [h.time_s / 60.0 for h in first.hours]
+        panels = [(f"firedevs, {k} neighbours", by[(label, k)].arrival_s / 60.0) for k in counts]
+        panels.append(("FARSITE", first.farsite.values))
+        for row, (name, minutes) in enumerate(panels):
             axis = axes[row][column]
             # Unburned cells as a finite time past the last hour, so that the last contour closes.
             filled = np.where(np.isnan(minutes), hours[-1] + 60.0, minutes)
             axis.contour(filled, levels=hours, extent=extent, origin="upper", cmap="viridis")
-            axis.set_title(f"{name}: {run.label}", fontsize=9)
+            # FARSITE's perimeters in grey behind ours, so that the gap shows in each panel.
+            if name != "FARSITE":
+                theirs = np.where(np.isnan(first.farsite.values), hours[-1] + 60.0, first.farsite.values)
+                axis.contour(theirs, levels=hours, extent=extent, origin="upper", colors="lightgrey",
+                             linewidths=0.6)  # fmt: skip
+            axis.set_title(f"{name}: {label}", fontsize=9)
             axis.set_aspect("equal")
             axis.tick_params(labelsize=6)
-    figure.suptitle("FARSITE flatland: hourly perimeters, firedevs (top, Moore-8) and FARSITE (bottom)")
+    figure.suptitle("FARSITE flatland: hourly perimeters, firedevs per neighbourhood (FARSITE's in grey behind) "
+                    "and FARSITE (bottom row)")  # fmt: skip
     figure.tight_layout()
-    figure.savefig(path, dpi=90)
+    figure.savefig(path, dpi=80)
     plt.close(figure)
 
 
@@ -114,13 +147,16 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--data", type=Path, default=shared_data(), help="the shared data folder")
     parser.add_argument("--dead-moisture", choices=[m.value for m in DeadMoistureModel],
                         default=DeadMoistureModel.FARSITE_NELSON_2000.value)  # fmt: skip
+    parser.add_argument("--neighbourhood", type=int, nargs="+", choices=[int(n) for n in Neighbourhood],
+                        default=[int(n) for n in Neighbourhood], help="neighbourhoods to run (default: all)")  # fmt: skip
     parser.add_argument("--picture", type=Path, help="write the side-by-side perimeters here (PNG)")
     args = parser.parse_args(argv)
     flatland = args.data / "farsite-flatland"
     if not flatland.is_dir():
         print(f"no farsite-flatland under {args.data}: give --data or set FIREDEVS_SHARED_DATA", file=sys.stderr)
         return 2
-    runs = compare_all(flatland, DeadMoistureModel(args.dead_moisture))
+    runs = [run for k in args.neighbourhood
+            for run in compare_all(flatland, DeadMoistureModel(args.dead_moisture), Neighbourhood(k))]  # fmt: skip
     print(table(runs))
     if args.picture is not None:
         picture(runs, args.picture)

@@ -82,7 +82,8 @@ def slope_degrees(landscape: Landscape) -> np.ndarray:
 
 def rates_by_weather(scenario: Scenario) -> np.ndarray:
     """Spread rates (m/s) of every cell toward its K neighbours under each weather entry, shape
-    (weathers, rows, cols, K): the sender's rate, from its own fuel, slope and aspect (spec eqs. 1-3).
+    (weathers, rows, cols, K): the sender's rate, from its own fuel, slope and aspect (spec eqs. 1-3) and the
+    entry's moisture (its own when it carries one, else the scenario's).
     Nonflammable cells get 0 (they never burn, so they never send)."""
     landscape = scenario.cell_landscape()
     burnable = ~landscape.nonflammable()
@@ -93,7 +94,9 @@ def rates_by_weather(scenario: Scenario) -> np.ndarray:
     bearings = np.array([move_bearing_deg(*m) for m in moves(neighbourhood)])
     rates = np.zeros((len(scenario.weather), landscape.rows, landscape.cols, len(bearings)))
     for k, weather in enumerate(scenario.weather):
-        fire = surface_fire_grid(fuel, scenario.moisture, weather.wind_speed_mps, weather.wind_from_deg,
+        # An entry may carry its own moistures (FARSITE projects' conditioned dead moistures).
+        moisture = scenario.moisture if weather.moisture is None else weather.moisture
+        fire = surface_fire_grid(fuel, moisture, weather.wind_speed_mps, weather.wind_from_deg,
                                  slope, aspect, scenario.spread_options())  # fmt: skip
         cell_rates = fire.neighbour_rates(neighbourhood)
         if not np.all(np.isfinite(cell_rates) & (cell_rates >= 0.0)):

@@ -349,6 +349,23 @@ def test_paper_60_with_wind_shifts(form: Form) -> None:
     assert_changes_mid_fire(assert_matches_oracle(scenario, form), scenario)
 
 
+@FORMS
+def test_weather_entries_with_their_own_moistures(form: Form) -> None:
+    """Entries carrying their own fuel moistures (a FARSITE project's conditioned dead moistures): the fire
+    slows as the fuel wets and speeds up as it dries, the wind unchanged. Catches an oracle or a form that
+    burns the scenario's one moisture all run long (the oracle did, before it read ``WeatherEntry.moisture``:
+    the cells lit after the first change differed, in both forms)."""
+    wet = FuelMoisture(0.10, 0.11, 0.12, 0.9, 1.2)
+    dry = FuelMoisture(0.04, 0.05, 0.06, 0.9, 1.2)
+    scenario = replace(uniform(25, 25, wind=(2.0, 300.0), fuel=2, cell_size_m=2.0),
+                       weather=(WeatherEntry(0.0, 2.0, 300.0), WeatherEntry(40.0, 2.0, 300.0, wet),
+                                WeatherEntry(120.0, 2.0, 300.0, dry)))  # fmt: skip
+    arrival = assert_matches_oracle(scenario, form)
+    assert_changes_mid_fire(arrival, scenario)
+    held = replace(scenario, weather=(WeatherEntry(0.0, 2.0, 300.0),))
+    assert not np.allclose(arrival, arrival_times(held), rtol=1e-3, equal_nan=True)
+
+
 # --- Heterogeneous landscapes, hand-built ---------------------------------------------------------------
 
 
