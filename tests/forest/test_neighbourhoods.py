@@ -165,3 +165,33 @@ def test_orientation_errors_by_hand_for_8_neighbours() -> None:
         assert arrival.model_s == pytest.approx(by_hand, rel=1e-12)
     worst = {k: max(abs(a.relative_error) for a in arrivals if a.neighbourhood == k) for k in (8, 16, 24)}
     assert worst[16] < 0.5 * worst[8] and worst[24] == pytest.approx(worst[16], rel=1e-9)
+
+
+# --- FARSITE's flatland runs per neighbourhood -----------------------------------------------------------------------
+
+
+@NEEDS_K
+@pytest.mark.parametrize("neighbourhood", LARGER, ids=lambda n: f"K{int(n)}")
+def test_farsite_flatland_per_neighbourhood(neighbourhood: Neighbourhood) -> None:
+    """The README's table for 16 and 24 neighbours, every parameter from the projects' files: Sorensen >= 0.95
+    every hour on all four runs (the goal), and not trivially perfect (<= 0.995, a mean difference that is not 0).
+    On this uniform landscape 24 must give 16's fire (tests/forest/test_oracle.py)."""
+    from benchmarks import farsite_flatland
+
+    flatland = farsite_flatland.shared_data() / "farsite-flatland"
+    if not flatland.is_dir():
+        pytest.skip(f"no farsite-flatland under {flatland.parent} (set FIREDEVS_SHARED_DATA to the shared data)")
+    from firedevs.fire import DeadMoistureModel
+
+    runs = farsite_flatland.compare_all(flatland, DeadMoistureModel.FARSITE_NELSON_2000, neighbourhood)
+    assert len(runs) == 4
+    for run in runs:
+        assert [hour.time_s for hour in run.hours] == [3600.0 * h for h in range(1, 7)]
+        for hour in run.hours:
+            assert 0.95 <= hour.sorensen <= 0.995, (run.label, hour)
+            assert -10.0 <= hour.mean_difference_min <= 10.0 and hour.mean_difference_min != 0.0, (run.label, hour)
+    if neighbourhood is Neighbourhood.SQUARE_24:
+        sixteen = farsite_flatland.compare_run(flatland, *farsite_flatland.RUNS[1],
+                                               DeadMoistureModel.FARSITE_NELSON_2000, Neighbourhood.KNIGHT_16)  # fmt: skip
+        # Equal up to the order of additions (test_oracle's RTOL).
+        np.testing.assert_allclose(runs[1].arrival_s, sixteen.arrival_s, rtol=1e-9)
