@@ -126,12 +126,12 @@ def picture(runs: list[RunComparison], path: Path) -> None:
             axis = axes[row][column]
             # Unburned cells as a finite time past the last hour, so that the last contour closes.
             filled = np.where(np.isnan(minutes), hours[-1] + 60.0, minutes)
-            axis.contour(filled, levels=hours, extent=extent, origin="upper", cmap="viridis")
+            axis.contour(filled, levels=hours, extent=extent, origin="upper", cmap="viridis", zorder=2)
             # FARSITE's perimeters in grey behind ours, so that the gap shows in each panel.
             if name != "FARSITE":
                 theirs = np.where(np.isnan(first.farsite.values), hours[-1] + 60.0, first.farsite.values)
-                axis.contour(theirs, levels=hours, extent=extent, origin="upper", colors="lightgrey",
-                             linewidths=0.6)  # fmt: skip
+                axis.contour(theirs, levels=hours, extent=extent, origin="upper", colors="darkgrey",
+                             linewidths=2.5, alpha=0.5, zorder=1)  # fmt: skip
             axis.set_title(f"{name}: {label}", fontsize=9)
             axis.set_aspect("equal")
             axis.tick_params(labelsize=6)
