@@ -189,7 +189,7 @@ def test_compare_json(tiny: Path, capsys: pytest.CaptureFixture[str]) -> None:
     out = capsys.readouterr().out
     report = json.loads(out)  # the whole of stdout is the one object
     assert {"identical", "max_abs_diff_s", "coupled", "atomic", "time_ratio", "memory_ratio"} <= set(report)
-    assert report["identical"] is True
+    assert report["identical"] is True and report["neighbourhood"] == 8
     assert 0.0 <= report["max_abs_diff_s"] <= 1e-9 * 1e4  # 1e-9 relative of arrival times well under 1e4 s
     coupled, atomic = report["coupled"], report["atomic"]
     assert FORM_KEYS <= set(coupled) and FORM_KEYS <= set(atomic)
@@ -204,6 +204,7 @@ def test_compare_table(tiny: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["compare", str(tiny)]) == 0
     captured = capsys.readouterr()
     assert "arrival times: identical" in captured.out and "coupled/atomic" in captured.out
+    assert "20 x 20 = 400 cells, 8 neighbours" in captured.out
     assert "model memory (B/cell)" in captured.out and "simulation time (s)" in captured.out
 
 

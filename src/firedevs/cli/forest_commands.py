@@ -211,6 +211,7 @@ def _compare(args: argparse.Namespace) -> int:
     report = {
         "scenario": scenario.name,
         "cells": scenario.cells,
+        "neighbourhood": int(scenario.neighbourhood),
         "identical": agreement.identical,
         "max_abs_diff_s": agreement.max_abs_diff_s,
         "mismatched_cells": agreement.mismatched_cells,
@@ -225,7 +226,7 @@ def _compare(args: argparse.Namespace) -> int:
             report["max_abs_diff_s"] = None
         print(json.dumps(report, indent=2, allow_nan=False))
     else:
-        print(_compare_table(scenario.name, scenario.grid.rows, scenario.grid.cols, agreement, coupled, atomic))
+        print(_compare_table(scenario, agreement, coupled, atomic))
     return 0 if agreement.identical else _DISAGREE_EXIT
 
 
@@ -233,10 +234,11 @@ def _number(value: float | None, digits: int) -> str:
     return "n/a" if value is None else f"{value:.{digits}f}"
 
 
-def _compare_table(name: str, rows: int, cols: int, agreement: Agreement, coupled: FormRun, atomic: FormRun) -> str:
+def _compare_table(scenario: Scenario, agreement: Agreement, coupled: FormRun, atomic: FormRun) -> str:
     verdict = "identical" if agreement.identical else f"DIFFERENT in {agreement.mismatched_cells} cells"
+    rows, cols = scenario.grid.rows, scenario.grid.cols
     lines = [
-        f"scenario {name}: {rows} x {cols} = {rows * cols} cells",
+        f"scenario {scenario.name}: {rows} x {cols} = {rows * cols} cells, {int(scenario.neighbourhood)} neighbours",
         f"arrival times: {verdict} (max |difference| {agreement.max_abs_diff_s:.3g} s, "
         f"tolerance {RELATIVE_TOLERANCE:g} relative)",
         "",
