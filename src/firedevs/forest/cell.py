@@ -1,11 +1,24 @@
 """The coupled form: one ForestCell atomic model per cell (spec section 4.3.1) in a ForestCellSpace
-coupled model with Moore-neighbourhood couplings, beside the Igniter, GIS and Rothermel atomics.
+coupled model with neighbourhood couplings, beside the Igniter, GIS and Rothermel atomics.
 
 A ForestCell has the spec's 11 input ports (InN ... InNW, InIgn, InPar, InRot) and 9 output ports
 (OutN ... OutNW, OutPar). Once ignited it asks the Rothermel model for its spread, giving its own
 site (fuel, slope, aspect) and the weather it knows (OutPar, answered on InRot), then sends its neighbours their ignition in time order, each message carrying the time
 the fire reaches that neighbour's centre, and turns to Ash after its last message. A weather change
 (InPar) makes a burning cell compute what is left of each distance and ask again (spec eq. 5).
+
+Larger neighbourhoods (``[run] neighbourhood``) add one input and one output port per move, named
+after the move's compass bearing:
+
+- 16 (``KnightForestCell``): the spec's ports and the knight's moves, two cells along one axis and one
+  along the other, named by the 16-point compass point nearest their bearing: NNE (2 north, 1 east;
+  26.6 degrees), ENE (1 north, 2 east), ESE, SSE, SSW, WSW, WNW, NNW (InNNE ... InNNW, OutNNE ... OutNNW);
+- 24 (``SquareForestCell``): those and the moves two cells away along the 8 compass rays, named by their
+  ray and the number of cells: N2 (2 north), NE2 (2 north, 2 east), E2, SE2, S2, SW2, W2, NW2.
+
+A move is coupled only when it is open (`spread.open_move_masks`): it lands inside the grid and its path
+crosses no nonflammable cell (the move-path rule, the same in both forms). A closed move is a move to
+outside the grid: no coupling, no message, and it counts as sent.
 
 Per-cell memory is kept low: ports are declared once per class, states of unburned and
 nonflammable cells are shared objects, and the Rothermel answers travel on port arrays whose
@@ -19,25 +32,43 @@ import enum
 import math
 from typing import Any
 
-from firedevs.devs import INFINITY, Atomic, Coupled, InPort, Inputs, OutPort, Outputs, time_until
+import numpy as np
+
+from firedevs.devs import INFINITY, Atomic, Coupled, InPort, Inputs, OutPort, Outputs, Port, time_until
 from firedevs.errors import InvalidInputError
-from firedevs.fire import Neighbourhood
+from firedevs.fire import Neighbourhood, neighbour_offsets, opposite_directions
 from firedevs.forest.components import GISInterface, Igniter, IgnitionOrder, RothermelModel, SpreadRequest
 from firedevs.forest.rates import LandscapeRates, landscape_rates
 from firedevs.forest.scenario import Scenario
 from firedevs.forest.spread import (
-    OFFSETS,
-    OPPOSITE,
     SiteClass,
     SpreadAnswer,
     WeatherChange,
-    distances_m,
     message_time,
-    neighbour_mask,
+    open_move_masks,
     remaining_distance,
 )
 
+#: The 8 neighbours' compass names, in the order of `neighbour_offsets(MOORE_8)`.
 COMPASS_PORT_NAMES = ("N", "NE", "E", "SE", "S", "SW", "W", "NW")
+#: The knight's moves (d_row, d_col), row 0 north, by the 16-point compass point nearest their bearing.
+KNIGHT_PORT_NAMES = {
+    (-2, 1): "NNE", (-1, 2): "ENE", (1, 2): "ESE", (2, 1): "SSE",
+    (2, -1): "SSW", (1, -2): "WSW", (-1, -2): "WNW", (-2, -1): "NNW",
+}  # fmt: skip
+
+
+def move_port_name(d_row: int, d_col: int) -> str:
+    """The name a move's ports bear after In/Out: a compass point for the 8 neighbours and the knight's
+    moves, the compass point and 2 for a move two cells along one of the 8 rays (N2, NE2, ...)."""
+    if (d_row, d_col) in KNIGHT_PORT_NAMES:
+        return KNIGHT_PORT_NAMES[(d_row, d_col)]
+    step = max(abs(d_row), abs(d_col))
+    unit = (d_row // step, d_col // step)
+    if step not in (1, 2) or (unit[0] * step, unit[1] * step) != (d_row, d_col):
+        raise InvalidInputError(f"no port name for the move {(d_row, d_col)}")
+    name = COMPASS_PORT_NAMES[neighbour_offsets(Neighbourhood.MOORE_8).index(unit)]
+    return name if step == 1 else f"{name}2"
 
 
 class Step(enum.Enum):
@@ -81,7 +112,7 @@ class Burning:
         self.arrival_s = arrival_s
         self.weather = weather
         self.t_ref = arrival_s
-        self.rates: tuple[float, ...] = (0.0,) * 8
+        self.rates: tuple[float, ...] = (0.0,) * len(distances)
         self.distances = distances
         self.pending = pending
         self.clock = arrival_s
@@ -90,11 +121,11 @@ class Burning:
 
     def messages_sent(self) -> int:
         """Messages sent, a message to outside the grid counting as sent (as in the atomic form)."""
-        return 8 - bin(self.pending).count("1")
+        return len(self.distances) - bin(self.pending).count("1")
 
     def update_next_key(self) -> None:
         best = INFINITY
-        for i in range(8):
+        for i in range(len(self.distances)):
             if self.pending >> i & 1:
                 key = self.distances[i] / self.rates[i] if self.rates[i] > 0.0 else INFINITY
                 if key < best:
@@ -102,7 +133,7 @@ class Burning:
         self.next_key = best
 
     def __repr__(self) -> str:
-        return f"Burning(arrival={self.arrival_s:g}, step={self.step.value}, pending={self.pending:08b})"
+        return f"Burning(arrival={self.arrival_s:g}, step={self.step.value}, pending={self.pending:0{len(self.distances)}b})"
 
 
 class Ash:
@@ -119,14 +150,21 @@ class Ash:
 class CellContext:
     """What all the cells of one cell space share."""
 
-    distances: tuple[float, ...]
+    distances: tuple[float, ...]  # centre-to-centre distance (m) of each move, in the order of the moves
     unburned: dict[int, Unburned]  # the shared Unburned state per weather change index
 
 
 class ForestCell(Atomic):
-    """The spec's ForestCell atomic model."""
+    """The spec's ForestCell atomic model, for the 8-neighbourhood.
+
+    ``move_in_ports`` and ``move_out_ports`` (set below for each class of cell): the ports of each move, in
+    the order of `neighbour_offsets` of the class's ``neighbourhood``; a message on move i leaves on
+    ``move_out_ports[i]`` and enters the neighbour on ``move_in_ports[opposite_directions(n)[i]]``."""
 
     __slots__ = ("index", "mask", "site", "context")
+    neighbourhood = Neighbourhood.MOORE_8
+    move_in_ports: tuple[Port, ...] = ()
+    move_out_ports: tuple[Port, ...] = ()
 
     in_n, in_ne, in_e, in_se, in_s, in_sw, in_w, in_nw = (InPort(float, name=f"In{n}") for n in COMPASS_PORT_NAMES)
     in_ign = InPort(IgnitionOrder, name="InIgn")
@@ -159,7 +197,7 @@ class ForestCell(Atomic):
             return {ForestCell.out_par: (SpreadRequest(self.index, self.site, s.weather),)}
         out = {}
         for i in self._due(s):
-            out[OUT_PORTS[i]] = (message_time(s.t_ref, s.distances[i], s.rates[i]),)
+            out[self.move_out_ports[i]] = (message_time(s.t_ref, s.distances[i], s.rates[i]),)
         return out
 
     def delta_int(self, s: Any) -> Any:
@@ -178,7 +216,7 @@ class ForestCell(Atomic):
     def _due(s: Burning) -> list[int]:
         key = s.next_key
         due = []
-        for i in range(8):
+        for i in range(len(s.distances)):
             if s.pending >> i & 1 and s.rates[i] > 0.0 and s.distances[i] / s.rates[i] == key:
                 due.append(i)
         return due
@@ -202,7 +240,7 @@ class ForestCell(Atomic):
         if changes:
             change = changes[-1]
             if s.step is Step.SPREAD:
-                for i in range(8):
+                for i in range(len(s.distances)):
                     if s.pending >> i & 1:
                         s.distances[i] = remaining_distance(s.distances[i], s.rates[i], s.t_ref, change.time_s)
             s.t_ref = change.time_s
@@ -218,9 +256,8 @@ class ForestCell(Atomic):
             s.update_next_key()
         return s  # ignition messages to a burning cell change nothing
 
-    @staticmethod
-    def _input_time(x: Inputs, otherwise: float) -> float:
-        for port in IN_NEIGHBOUR_PORTS:
+    def _input_time(self, x: Inputs, otherwise: float) -> float:
+        for port in self.move_in_ports:
             times = x.get(port)
             if times:
                 return times[0]
@@ -232,7 +269,7 @@ class ForestCell(Atomic):
 
     def _ignition_time(self, x: Inputs) -> float | None:
         earliest = math.inf
-        for port in IN_NEIGHBOUR_PORTS:
+        for port in self.move_in_ports:
             times = x.get(port)
             if times:
                 earliest = min(earliest, min(times))
@@ -242,18 +279,44 @@ class ForestCell(Atomic):
         return None if earliest == math.inf else earliest
 
 
-IN_NEIGHBOUR_PORTS = (
-    ForestCell.in_n, ForestCell.in_ne, ForestCell.in_e, ForestCell.in_se,
-    ForestCell.in_s, ForestCell.in_sw, ForestCell.in_w, ForestCell.in_nw,
-)  # fmt: skip
-OUT_PORTS = (
-    ForestCell.out_n, ForestCell.out_ne, ForestCell.out_e, ForestCell.out_se,
-    ForestCell.out_s, ForestCell.out_sw, ForestCell.out_w, ForestCell.out_nw,
-)  # fmt: skip
+class KnightForestCell(ForestCell):
+    """A ForestCell of the 16-neighbourhood: the spec's ports and one in and one out port per knight's move."""
+
+    __slots__ = ()
+    neighbourhood = Neighbourhood.KNIGHT_16
+    in_nne, in_ene, in_ese, in_sse, in_ssw, in_wsw, in_wnw, in_nnw = (
+        InPort(float, name=f"In{n}") for n in KNIGHT_PORT_NAMES.values()
+    )
+    out_nne, out_ene, out_ese, out_sse, out_ssw, out_wsw, out_wnw, out_nnw = (
+        OutPort(float, name=f"Out{n}") for n in KNIGHT_PORT_NAMES.values()
+    )
+
+
+class SquareForestCell(KnightForestCell):
+    """A ForestCell of the 24-neighbourhood: those of the 16 and one in and one out port per move two cells
+    along a compass ray (N2 ... NW2)."""
+
+    __slots__ = ()
+    neighbourhood = Neighbourhood.SQUARE_24
+    in_n2, in_ne2, in_e2, in_se2, in_s2, in_sw2, in_w2, in_nw2 = (InPort(float, name=f"In{n}2") for n in COMPASS_PORT_NAMES)
+    out_n2, out_ne2, out_e2, out_se2, out_s2, out_sw2, out_w2, out_nw2 = (
+        OutPort(float, name=f"Out{n}2") for n in COMPASS_PORT_NAMES
+    )
+
+
+#: The class of cell for each neighbourhood.
+CELL_CLASSES: dict[Neighbourhood, type[ForestCell]] = {
+    cls.neighbourhood: cls for cls in (ForestCell, KnightForestCell, SquareForestCell)
+}
+for _cls in CELL_CLASSES.values():
+    _names = [move_port_name(*move) for move in neighbour_offsets(_cls.neighbourhood)]
+    _cls.move_in_ports = tuple(next(p for p in _cls._class_in_ports if p.name == f"In{n}") for n in _names)
+    _cls.move_out_ports = tuple(next(p for p in _cls._class_out_ports if p.name == f"Out{n}") for n in _names)
 
 
 class ForestCellSpace(Coupled):
-    """The grid of ForestCells, each coupled to its Moore neighbours (row 0 north, column 0 west).
+    """The grid of ForestCells, each coupled to its neighbours along its open moves (row 0 north, column 0
+    west), the cells of the class of the landscape's neighbourhood (`CELL_CLASSES`).
 
     Ports: ``ignite`` and ``weather`` in (to every cell), ``requests`` out (from every cell to the
     Rothermel model), and the ``answer`` input array (answer k goes to cell k's InRot).
@@ -263,28 +326,29 @@ class ForestCellSpace(Coupled):
         """``rates``: the landscape's site classes (computed from ``scenario`` if not given)."""
         super().__init__(name)
         rates = landscape_rates(scenario) if rates is None else rates
-        if rates.neighbourhood is not Neighbourhood.MOORE_8:
-            raise InvalidInputError(f"the coupled form runs the 8-neighbourhood only, got [run] neighbourhood = "
-                                    f"{int(rates.neighbourhood)}")  # fmt: skip
         rows, cols = scenario.grid.rows, scenario.grid.cols
         self.rows, self.cols = rows, cols
         ignite = self.add_in_port("ignite", IgnitionOrder)
         weather = self.add_in_port("weather", WeatherChange)
         requests = self.add_out_port("requests", SpreadRequest)
         self.answer_ports = self.add_in_ports("answer", rows * cols, SpreadAnswer)
-        context = CellContext(distances_m(scenario.grid.cell_size_m), {})
+        cell_class = CELL_CLASSES[rates.neighbourhood]
+        context = CellContext(tuple(float(d) for d in rates.distances_m), {})
         sites = [
             SiteClass(k, int(rates.fuel_code[k]), float(rates.slope_deg[k]), float(rates.aspect_deg[k]))
             for k in range(rates.class_count)
         ]
         classes, no_class = rates.classes, rates.no_class
+        masks = open_move_masks(np.asarray(classes == no_class).reshape(rows, cols), rates.neighbourhood).tolist()
+        shared_masks: dict[int, int] = {}  # one int object per distinct mask (past 256, ints are objects)
         self.cells: list[ForestCell] = []
         for row in range(rows):
             for col in range(cols):
                 index = row * cols + col
                 k = int(classes[index])
-                cell = ForestCell(
-                    f"c{row}_{col}", index, neighbour_mask(row, col, rows, cols), context,
+                mask = masks[index]
+                cell = cell_class(
+                    f"c{row}_{col}", index, shared_masks.setdefault(mask, mask), context,
                     None if k == no_class else sites[k],
                 )  # fmt: skip
                 self.add_component(cell)
@@ -293,12 +357,15 @@ class ForestCellSpace(Coupled):
                 self.connect(self, weather, cell, ForestCell.in_par)
                 self.connect(cell, ForestCell.out_par, self, requests)
                 self.connect(self, self.answer_ports[index], cell, ForestCell.in_rot)
+        moves = tuple(enumerate(zip(neighbour_offsets(rates.neighbourhood), opposite_directions(rates.neighbourhood),
+                                    strict=True)))  # fmt: skip
+        out_ports, in_ports = cell_class.move_out_ports, cell_class.move_in_ports
         for cell in self.cells:
             row, col = divmod(cell.index, cols)
-            for i, (d_row, d_col) in enumerate(OFFSETS):
+            for i, ((d_row, d_col), back) in moves:
                 if cell.mask >> i & 1:
                     neighbour = self.cells[(row + d_row) * cols + col + d_col]
-                    self.connect(cell, OUT_PORTS[i], neighbour, IN_NEIGHBOUR_PORTS[OPPOSITE[i]])
+                    self.connect(cell, out_ports[i], neighbour, in_ports[back])
 
 
 def build_coupled_model(scenario: Scenario) -> tuple[Coupled, ForestCellSpace]:

@@ -11,14 +11,12 @@ from __future__ import annotations
 import dataclasses
 import math
 
-from firedevs.fire import NEIGHBOUR_OFFSETS, Neighbourhood, neighbour_distances_m, neighbour_offsets
+import numpy as np
+
+from firedevs.errors import InvalidInputError
+from firedevs.fire import Neighbourhood, neighbour_offsets
 from firedevs.forest.scenario import WeatherEntry
 from firedevs.gis import move_path_cells
-
-#: (d_row, d_col) of the neighbours N, NE, E, SE, S, SW, W, NW.
-OFFSETS = NEIGHBOUR_OFFSETS
-#: For each direction, the direction of the way back (N <-> S, NE <-> SW, ...).
-OPPOSITE = (4, 5, 6, 7, 0, 1, 2, 3)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -35,7 +33,8 @@ class SiteClass:
 @dataclasses.dataclass(frozen=True)
 class SpreadAnswer:
     """What the Rothermel model answers a cell: the head fire's rate, direction and ellipse ratio,
-    and the rates (m/s) toward N, NE, E, SE, S, SW, W, NW (spec eqs. 1-2)."""
+    and the rates (m/s) along each move of the neighbourhood, in the order of `neighbour_offsets`
+    (for the 8-neighbourhood N, NE, E, SE, S, SW, W, NW; spec eqs. 1-2)."""
 
     ros_max_mps: float
     direction_deg: float
@@ -55,11 +54,6 @@ class WeatherChange:
         return self.entry.time_s
 
 
-def distances_m(cell_size_m: float) -> tuple[float, ...]:
-    """Centre-to-centre distances to the 8 neighbours: the side, or the side times sqrt(2)."""
-    return tuple(float(d) for d in neighbour_distances_m(cell_size_m))
-
-
 def move_paths(neighbourhood: Neighbourhood) -> tuple[tuple[tuple[int, int], ...], ...]:
     """For each move of the neighbourhood (in the order of `neighbour_offsets`), the cells between its ends
     that its centre-to-centre segment crosses (`firedevs.gis.move_path_cells`; none for the 8 neighbours).
@@ -75,13 +69,33 @@ def message_time(t_ref: float, distance_m: float, rate_mps: float) -> float:
     return t_ref + distance_m / rate_mps if rate_mps > 0.0 else math.inf
 
 
-def neighbour_mask(row: int, col: int, rows: int, cols: int) -> int:
-    """Bit i set when the neighbour in direction i is inside the grid."""
-    mask = 0
-    for i, (d_row, d_col) in enumerate(OFFSETS):
-        if 0 <= row + d_row < rows and 0 <= col + d_col < cols:
-            mask |= 1 << i
-    return mask
+def open_move_masks(nonflammable: np.ndarray, neighbourhood: Neighbourhood) -> np.ndarray:
+    """Per cell (row-major, shape (rows * cols,), uint32), bit i set when move i of the neighbourhood (in the
+    order of `neighbour_offsets`) is open: it lands inside the grid and, by the move-path rule (`move_paths`),
+    none of the cells its path crosses is nonflammable. ``nonflammable``: bool, shape (rows, cols).
+
+    A closed move is a move to outside the grid: no coupling, no message, and it counts as sent. The cell it
+    lands on may itself be nonflammable (such a move stays open: its message arrives and changes nothing)."""
+    nonflammable = np.asarray(nonflammable, dtype=bool)
+    if nonflammable.ndim != 2:
+        raise InvalidInputError(f"open_move_masks: expected a (rows, cols) layer, got shape {nonflammable.shape}")
+    offsets = neighbour_offsets(neighbourhood)
+    if len(offsets) > 32:
+        raise InvalidInputError(f"open_move_masks: {len(offsets)} moves do not fit the 32 bits of a mask")
+    rows, cols = nonflammable.shape
+    row = np.arange(rows)[:, None]
+    col = np.arange(cols)[None, :]
+    reach = 2  # no move goes further than two cells along either axis
+    padded = np.pad(nonflammable, reach, constant_values=True)
+    masks = np.zeros((rows, cols), dtype=np.uint32)
+    for i, ((d_row, d_col), path) in enumerate(zip(offsets, move_paths(neighbourhood), strict=True)):
+        if max(abs(d_row), abs(d_col)) > reach:
+            raise InvalidInputError(f"open_move_masks: move {(d_row, d_col)} reaches past {reach} cells")
+        is_open = (0 <= row + d_row) & (row + d_row < rows) & (0 <= col + d_col) & (col + d_col < cols)
+        for p_row, p_col in path:  # inside the grid whenever the move's end is (its bounding box)
+            is_open = is_open & ~padded[reach + p_row : reach + p_row + rows, reach + p_col : reach + p_col + cols]
+        masks |= is_open.astype(np.uint32) << np.uint32(i)
+    return masks.ravel()
 
 
 def remaining_distance(distance_m: float, rate_mps: float, t_ref: float, t_now: float) -> float:
