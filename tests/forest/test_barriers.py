@@ -40,9 +40,9 @@ from ..gis.test_vectors import _write
 from .oracle import arrival_times
 
 NEIGHBOURHOODS = (8, 16, 24)
-# Both forms refuse 16 and 24 until the front's and the coupled form's support for them is merged.
-NEEDS_K = pytest.mark.skip(reason="both forms refuse neighbourhoods other than 8 until the front and coupled "
-                                  "branches with 16/24 support are merged")  # fmt: skip
+# The atomic form refuses 16 and 24 until the front's support for them is merged.
+NEEDS_ATOMIC_K = pytest.mark.skip(reason="the atomic form refuses neighbourhoods other than 8 until the front "
+                                         "branch's 16/24 support is merged")  # fmt: skip
 # Lines across the grid in grid space (col, row), from the north-west towards the south-east: through the grid's
 # vertices (a supercover of whole diagonal squares) and a hair off them (cells meeting the line at corners).
 LINES = {
@@ -57,8 +57,10 @@ def _map(col: float, row: float) -> tuple[float, float]:
     return ORIGIN_X + col * CELL_M, ORIGIN_Y - row * CELL_M
 
 
-def _neighbourhoods() -> list:
-    return [pytest.param(k, marks=() if k == 8 else NEEDS_K, id=f"K{k}") for k in NEIGHBOURHOODS]
+def _cases(forms: list[tuple[Form, int]]) -> list:
+    """(form, grid side, neighbourhood) for each form and neighbourhood."""
+    return [pytest.param(form, side, k, marks=NEEDS_ATOMIC_K if form is Form.ATOMIC and k != 8 else (),
+                         id=f"{form.value}-K{k}") for form, side in forms for k in NEIGHBOURHOODS]  # fmt: skip
 
 
 def _side_of_line(line: tuple, rows: int, cols: int) -> np.ndarray:
@@ -127,8 +129,7 @@ def assert_stopped_at_the_line(scenario: Scenario, line: tuple, arrival: np.ndar
 
 @pytest.mark.parametrize("vector", [".geojson", ".shp"])
 @pytest.mark.parametrize("line_name", LINES)
-@pytest.mark.parametrize("neighbourhood", _neighbourhoods())
-@pytest.mark.parametrize(("form", "side"), [(Form.ATOMIC, 40), (Form.COUPLED, 14)], ids=["atomic", "coupled"])
+@pytest.mark.parametrize(("form", "side", "neighbourhood"), _cases([(Form.ATOMIC, 40), (Form.COUPLED, 14)]))
 def test_a_diagonal_barrier_line_stops_the_fire(tmp_path: Path, form: Form, side: int, neighbourhood: int,
                                                  line_name: str, vector: str) -> None:  # fmt: skip
     line = LINES[line_name](side)
@@ -159,22 +160,24 @@ def test_a_cell_centre_barrier_leaks_with_8_neighbours(tmp_path: Path, form: For
         assert_stopped_at_the_line(leaky, line, arrival)
 
 
-@pytest.mark.parametrize("neighbourhood", _neighbourhoods())
-def test_a_farsite_project_s_barrier_line_stops_the_fire(tmp_path: Path, neighbourhood: int) -> None:
-    """The same through a FARSITE project (`farsite_scenario`, its ``--barrier`` shapefile) on its 20 x 30 grid,
-    the winds turning through the afternoon: nothing burns on the far side of a diagonal line."""
+@pytest.mark.parametrize(("form", "side", "neighbourhood"), _cases([(Form.ATOMIC, 30), (Form.COUPLED, 30)]))
+def test_a_farsite_project_s_barrier_line_stops_the_fire(tmp_path: Path, form: Form, side: int,
+                                                         neighbourhood: int) -> None:  # fmt: skip
+    """The same through a FARSITE project (`farsite_scenario`, its ``--barrier`` shapefile) on its 20 x ``side``
+    (30) grid, the winds turning through the afternoon: nothing burns on the far side of a diagonal line."""
     from firedevs.forest.farsite_project import farsite_scenario
 
     from . import test_farsite_project as project
 
     files = project._project(tmp_path)
     # From the north edge at column 12 to the east edge at row 18: the ignition, cell (10, 5), is west of it.
+    assert side == project.COLS
     line = ((12.0, 0.0), (30.0, 18.0))
     road = _write(tmp_path / "road.shp", [shapely.LineString([project._map(*p) for p in line])])
     scenario = farsite_scenario(files["input"], lcp=files["lcp"], ignition=files["ignition"], barriers=[road],
                                 neighbourhood=neighbourhood).scenario  # fmt: skip
-    arrival = simulate(scenario, Form.ATOMIC).arrival_time_s
-    side = _side_of_line(line, *arrival.shape)
+    arrival = simulate(scenario, form).arrival_time_s
+    sides = _side_of_line(line, *arrival.shape)
     burned = ~np.isnan(arrival)
     assert burned.sum() > 50
-    assert not (burned & (side != side[10, 5])).any()
+    assert not (burned & (sides != sides[10, 5])).any()

@@ -34,8 +34,8 @@ from tests.forest.test_equivalence import assert_same_fire
 from tests.forest.test_oracle import _weather, assert_matches_oracle, on_landscape
 
 LARGER = (Neighbourhood.KNIGHT_16, Neighbourhood.SQUARE_24)
-NEEDS_K = pytest.mark.skip(reason="both forms refuse neighbourhoods other than 8 until the front and coupled "
-                                  "branches with 16/24 support are merged")  # fmt: skip
+NEEDS_K = pytest.mark.skip(reason="the atomic form refuses neighbourhoods other than 8 until the front branch's "
+                                  "16/24 support is merged")  # fmt: skip
 
 
 def _with_neighbourhood(scenarios: st.SearchStrategy[Scenario]) -> st.SearchStrategy[Scenario]:
@@ -83,7 +83,6 @@ def test_the_atomic_form_matches_the_oracle_with_16_and_24_neighbours(scenario: 
     assert_matches_oracle(scenario, Form.ATOMIC)
 
 
-@NEEDS_K
 @settings(max_examples=25, phases=NO_SHRINK, derandomize=True, deadline=None, database=None)
 @given(_with_neighbourhood(landscapes.heterogeneous_scenarios(max_side=16)))
 def test_the_coupled_form_matches_the_oracle_with_16_and_24_neighbours(scenario: Scenario) -> None:
