@@ -77,28 +77,31 @@ def compare_all(flatland: Path, dead_moisture: DeadMoistureModel,
 
 
 def table(runs: list[RunComparison]) -> str:
-    """A Markdown table: one row per run and hour, the neighbourhoods side by side (as given, in order)."""
+    """Two Markdown tables, one row per run and hour, the neighbourhoods side by side: the burned areas (Sorensen
+    index, cells), then the arrival-time differences over the cells both burned (mean, 90th percentile)."""
     counts = sorted({int(run.neighbourhood) for run in runs})
     by = {(run.label, int(run.neighbourhood)): run for run in runs}
     labels = list(dict.fromkeys(run.label for run in runs))
 
-    def each(what: str) -> str:
-        return " | ".join(f"{what} {k}" for k in counts)
+    def header(*columns: str) -> list[str]:
+        return ["| " + " | ".join(columns) + " |", "| " + " | ".join("---" for _ in columns) + " |"]
 
-    header = f"| run | hour | {each('Sorensen')} | FARSITE cells | {each('cells')} | {each('mean diff')} | " \
-             f"{each('p90 diff')} |"  # fmt: skip
-    lines = [header, "| " + " | ".join("---" for _ in header.split("|")[1:-1]) + " |"]
+    def each(what: str) -> list[str]:
+        return [f"{what}, {k}" for k in counts]
+
+    areas = header("run", "hour", *each("Sorensen"), "cells FARSITE", *each("cells"))
+    times = header("run", "hour", *each("mean diff (min)"), *each("p90 abs diff (min)"))
     for label in labels:
-        first = by[(label, counts[0])]
-        for index, hour in enumerate(first.hours):
+        for index, hour in enumerate(by[(label, counts[0])].hours):
             cells = [by[(label, k)].hours[index] for k in counts]
-            lines.append(
-                f"| {label} | {hour.time_s / 3600:g} | " + " | ".join(f"{h.sorensen:.3f}" for h in cells)
-                + f" | {hour.theirs_cells} | " + " | ".join(str(h.ours_cells) for h in cells) + " | "
-                + " | ".join(f"{h.mean_difference_min:+.1f}" for h in cells) + " | "
-                + " | ".join(f"{h.p90_abs_difference_min:.1f}" for h in cells) + " |"
-            )  # fmt: skip
-    return "\n".join(lines)
+            start = f"| {label} | {hour.time_s / 3600:g} | "
+            areas.append(start + " | ".join([*(f"{h.sorensen:.3f}" for h in cells), str(hour.theirs_cells),
+                                             *(str(h.ours_cells) for h in cells)]) + " |")  # fmt: skip
+            times.append(start + " | ".join([*(f"{h.mean_difference_min:+.1f}" for h in cells),
+                                             *(f"{h.p90_abs_difference_min:.1f}" for h in cells)]) + " |")  # fmt: skip
+    lowest = " ".join(f"{k}: {min(h.sorensen for run in runs if int(run.neighbourhood) == k for h in run.hours):.3f}"
+                      for k in counts)  # fmt: skip
+    return "\n".join([*areas, "", *times, "", f"lowest Sorensen index, by neighbourhood: {lowest}"])
 
 
 def picture(runs: list[RunComparison], path: Path) -> None:
@@ -137,7 +140,7 @@ def picture(runs: list[RunComparison], path: Path) -> None:
             axis.tick_params(labelsize=6)
     figure.suptitle("FARSITE flatland: hourly perimeters, firedevs per neighbourhood (FARSITE's in grey behind) "
                     "and FARSITE (bottom row)")  # fmt: skip
-    figure.tight_layout()
+    figure.tight_layout(rect=(0.0, 0.0, 1.0, 0.98))
     figure.savefig(path, dpi=80)
     plt.close(figure)
 
