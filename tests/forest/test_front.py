@@ -8,6 +8,12 @@
   of the uniform model, wrong on most cells of an 80 x 80 patchwork) and a class index mixed up
   between cells.
 * float32 arrival times against float64 on the same fires.
+* The 16 and 24 neighbourhoods against the oracle of ``tests/forest/oracle.py`` (its own geometry
+  of the moves and its own move-path rule, found by sampling each move's segment) on heterogeneous
+  landscapes: catches moves and rates in different orders and a move-path rule missing or wrong
+  (``test_a_diagonal_line_stops_the_larger_neighbourhoods``, and the roads and holes); and the
+  messages each burning cell has sent after a weather change, counted from the oracle's arrival
+  times and travel times: catches done bits of a weather change too narrow for K moves.
 """
 
 from __future__ import annotations
@@ -15,16 +21,25 @@ from __future__ import annotations
 import heapq
 import math
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
+from hypothesis import Phase, given, settings
+from hypothesis import strategies as st
 
-from firedevs.fire import FuelMoisture, SpreadOptions, neighbour_rates, surface_fire
+from firedevs.fire import FuelMoisture, Neighbourhood, SpreadOptions, neighbour_rates, surface_fire
 from firedevs.forest.cellspace import TimePrecision
 from firedevs.forest.rates import MAX_CLASSES, landscape_rates
-from firedevs.forest.run import simulate
+from firedevs.devs import Simulator
+from firedevs.forest.run import build_model, simulate
 from firedevs.forest.scenario import Form, Ignition, Scenario, WeatherEntry
 from firedevs.gis import Landscape, SlopeUnits
+from tests.forest import landscapes
 from tests.forest.heterogeneous import patchwork_scenario
+from tests.forest.oracle import arrival_times as oracle_arrival_times
+from tests.forest.oracle import crossed_cells, moves, rates_by_weather, travel_end_s
+from tests.forest.test_oracle import assert_changes_mid_fire, assert_heterogeneous, assert_matches_oracle
 
 MOISTURE = FuelMoisture(0.06, 0.07, 0.08, 0.9, 1.2)
 COMPASS_OFFSETS = ((-1, 0), (-1, 1), (0, 1), (1, 1), (1, 0), (1, -1), (0, -1), (-1, -1))
@@ -176,3 +191,140 @@ def test_site_classes_are_the_distinct_triples_of_the_flammable_cells() -> None:
     assert rates.classes.tolist() == [0, 0, 2, no, 1, no]
     fire = surface_fire(1, MOISTURE, 1.0, 0.0, 20.0, 90.0)
     np.testing.assert_allclose(rates.rates_mps[0, 1], fire.neighbour_rates(), rtol=1e-12, atol=0)
+
+
+# --- The 16 and 24 neighbourhoods against the oracle ----------------------------------------------------
+
+LARGER = pytest.mark.parametrize("neighbourhood", [Neighbourhood.KNIGHT_16, Neighbourhood.SQUARE_24],
+                                 ids=lambda n: str(int(n)))  # fmt: skip
+
+
+def _weather(*entries: tuple[float, float, float]) -> tuple[WeatherEntry, ...]:
+    return tuple(WeatherEntry(*entry) for entry in entries)
+
+
+def _on(land: Landscape, weather: tuple[WeatherEntry, ...], ignitions: tuple[Ignition, ...],
+        neighbourhood: Neighbourhood) -> Scenario:  # fmt: skip
+    return Scenario(name="front-k", moisture=landscapes.MOISTURE, weather=weather, ignitions=ignitions,
+                    landscape=land, neighbourhood=neighbourhood)  # fmt: skip
+
+
+@LARGER
+def test_larger_neighbourhoods_on_a_patchwork_with_wind_shifts(neighbourhood: Neighbourhood) -> None:
+    """Eight fuels from grass to litter, slopes to 45 degrees and a smooth aspect, the wind turning
+    three times while the fire burns."""
+    land = landscapes.landscape(36, 40, 5.0, np.random.default_rng(1612), codes=(1, 3, 8, 10, 102, 145, 165, 189),
+                                patches=14, max_slope_deg=45.0)  # fmt: skip
+    scenario = _on(land, _weather((0.0, 2.0, 0.0), (400.0, 5.0, 100.0), (1000.0, 1.0, 250.0), (1800.0, 3.0, 330.0)),
+                   (Ignition(18, 20, 0.0),), neighbourhood)  # fmt: skip
+    assert_heterogeneous(scenario)
+    assert_changes_mid_fire(assert_matches_oracle(scenario, Form.ATOMIC), scenario)
+
+
+@LARGER
+def test_larger_neighbourhoods_with_roads_holes_and_several_ignitions(neighbourhood: Neighbourhood) -> None:
+    """A road with two gaps, nodata holes, a patchwork on a slope, ignitions at 0, 300 and 900 s
+    and the wind turning: the move-path rule closes the long moves over the road and the holes."""
+    land = landscapes.landscape(40, 44, 5.0, np.random.default_rng(5), patches=10, max_slope_deg=45.0, road_gaps=2,
+                                holes=4)  # fmt: skip
+    cells = landscapes.flammable_cells(land)
+    ignitions = (Ignition(*cells[100], 0.0), Ignition(*cells[1500], 300.0), Ignition(*cells[900], 900.0))
+    scenario = _on(land, _weather((0.0, 2.0, 300.0), (300.0, 6.0, 30.0), (900.0, 1.0, 180.0)), ignitions,
+                   neighbourhood)  # fmt: skip
+    assert_heterogeneous(scenario)
+    assert_changes_mid_fire(assert_matches_oracle(scenario, Form.ATOMIC), scenario)
+
+
+@LARGER
+def test_larger_neighbourhoods_on_steep_terrain_in_percent(neighbourhood: Neighbourhood) -> None:
+    land = landscapes.landscape(30, 34, 10.0, np.random.default_rng(7), codes=(2, 165), patches=4,
+                                max_slope_deg=70.0, slope_units=SlopeUnits.PERCENT)  # fmt: skip
+    scenario = _on(land, _weather((0.0, 1.5, 45.0), (900.0, 4.0, 200.0)), (Ignition(15, 17, 0.0),), neighbourhood)
+    assert_heterogeneous(scenario)
+    assert_matches_oracle(scenario, Form.ATOMIC)
+
+
+# A failing example is already small and each is a simulation and an oracle run: no shrinking.
+@settings(max_examples=40, phases=(Phase.explicit, Phase.generate), deadline=None)
+@given(scenario=landscapes.heterogeneous_scenarios(max_side=28),
+       neighbourhood=st.sampled_from([Neighbourhood.KNIGHT_16, Neighbourhood.SQUARE_24]))  # fmt: skip
+def test_larger_neighbourhoods_on_generated_landscapes(scenario: Scenario, neighbourhood: Neighbourhood) -> None:
+    assert_matches_oracle(replace(scenario, neighbourhood=neighbourhood), Form.ATOMIC)
+
+
+@pytest.mark.parametrize("neighbourhood", list(Neighbourhood), ids=lambda n: str(int(n)))
+def test_a_diagonal_line_stops_the_larger_neighbourhoods(neighbourhood: Neighbourhood) -> None:
+    """A diagonal line of nonflammable cells one cell wide, 4-connected (the staircase (i, i), (i, i + 1):
+    the thinnest diagonal line no step of the 8 neighbours crosses), the fire lit on its north-east
+    side with the wind blowing across it: nothing on the other side burns, whatever the neighbourhood.
+
+    Catches a front without the move-path rule (``_front._path_open`` always True): the knight's move
+    (1, -2) from (i, i + 2) lands on (i + 1, i), beyond the line, over the line's cells (i, i + 1) and
+    (i + 1, i + 1), and the fire jumps it (checked: with that mutation this test fails for 16 and 24,
+    with every one of the cells beyond the line burnt)."""
+    side = 24
+    fuel = np.full((side, side), 1, np.int16)
+    for i in range(side):
+        fuel[i, i] = 91
+        if i + 1 < side:
+            fuel[i, i + 1] = 91
+    flat = np.zeros((side, side))
+    land = Landscape(fuel=fuel, slope=flat, aspect_deg=flat, slope_units=SlopeUnits.DEGREES, cell_size_m=1.0)
+    scenario = _on(land, _weather((0.0, 4.0, 45.0)), (Ignition(3, 15, 0.0),), neighbourhood)
+    arrival = assert_matches_oracle(scenario, Form.ATOMIC)
+    rows, cols = np.indices((side, side))
+    beyond, this_side = cols < rows, cols > rows + 1
+    assert np.isnan(arrival[beyond]).all()
+    assert not np.isnan(arrival[this_side]).any()
+
+
+def oracle_messages_sent(scenario: Scenario, time_s: float) -> tuple[dict[int, int], float]:
+    """{flat cell: messages sent by ``time_s``} of the cells burning at ``time_s``, from the oracle alone:
+    a cell lit at a sends move i when the message reaches the neighbour's centre (``travel_end_s`` from a
+    over d_i at the sender's rates); a move outside the grid or over a nonflammable cell counts as sent.
+    A cell burns until its last open move has left. Also the nearest departure to ``time_s``, so that a
+    test can keep clear of departures within rounding of it."""
+    land = scenario.cell_landscape()
+    rows, cols, side = land.rows, land.cols, land.cell_size_m
+    blocked = land.nonflammable()
+    arrival = oracle_arrival_times(scenario)
+    rates = rates_by_weather(scenario)
+    changes = [weather.time_s for weather in scenario.weather]
+    offsets = moves(scenario.neighbourhood)
+    sent_by_cell, nearest = {}, math.inf
+    for row, col in zip(*np.nonzero(arrival <= time_s), strict=True):
+        sent, last = 0, -math.inf
+        for i, (d_row, d_col) in enumerate(offsets):
+            r, c = row + d_row, col + d_col
+            inside = 0 <= r < rows and 0 <= c < cols
+            if not inside or any(blocked[row + p_row, col + p_col] for p_row, p_col in crossed_cells(d_row, d_col)):
+                sent += 1
+                continue
+            leaves = travel_end_s(float(arrival[row, col]), side * math.hypot(d_row, d_col),
+                                  rates[:, row, col, i].tolist(), changes)  # fmt: skip
+            last = max(last, leaves)
+            nearest = min(nearest, abs(leaves - time_s))
+            sent += leaves <= time_s
+        if last > time_s:
+            sent_by_cell[int(row * cols + col)] = sent
+    return sent_by_cell, nearest
+
+
+@LARGER
+def test_messages_sent_across_a_weather_change(neighbourhood: Neighbourhood) -> None:
+    """The count of each burning cell's messages sent (the maps' sub-phases) a while after a weather
+    change, against the oracle's. Catches done bits of a weather change too narrow for K moves (a uint8
+    for 16 or 24: a move i >= 8 gone before the change is taken for one still on its way, its kept
+    departure read as a distance, and leaves again after the change), which arrival times cannot show,
+    since the neighbour it reached is burning already (checked: with that mutation this test fails)."""
+    land = landscapes.landscape(30, 30, 5.0, np.random.default_rng(31), codes=(1, 3, 102, 122), patches=8,
+                                max_slope_deg=30.0, holes=3)  # fmt: skip
+    scenario = _on(land, _weather((0.0, 3.0, 200.0), (150.0, 1.0, 80.0)), (Ignition(15, 15, 0.0),), neighbourhood)
+    time_s = 260.0
+    expected, nearest = oracle_messages_sent(scenario, time_s)
+    assert nearest > 1e-6 * time_s  # no departure within rounding of the time looked at
+    top, reader = build_model(scenario, Form.ATOMIC)
+    Simulator(top).run(until=time_s)
+    cells, sent, _ = reader.state.messages_sent(time_s)  # type: ignore[union-attr]
+    assert len(expected) > 100
+    assert dict(zip(cells.tolist(), sent.tolist(), strict=True)) == expected

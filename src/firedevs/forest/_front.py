@@ -1,5 +1,11 @@
 """The compiled inner loop of the ForestCellSpace atomic model: the burning front and its events.
 
+Each cell sends to the K moves of the scenario's neighbourhood (8, 16 or 24, ``firedevs.fire.
+Neighbourhood``): a move reaches a cell only when its end is inside the grid and none of the cells its
+segment crosses is nonflammable (the move-path rule, ``spread.move_paths``); a move that does not is
+treated as a move to outside the grid (it sends nothing, and counts as sent in ``messages_sent``).
+The front is compiled once per K (``FRONTS``), K a constant in its loops.
+
 Per cell the model keeps its arrival time (float64, or float32) and one byte of phase
 (``UNBURNED``, ``NONFLAMMABLE``, ``BURNING``, ``ASH``), beside the landscape's class index
 (``rates.py``), which gives the row of the cell's rates in the table of the weather in force.
@@ -11,7 +17,7 @@ heap over cells: with per-cell rates the messages toward one direction no longer
 order their cells were ignited, so no fixed set of FIFO queues can be sorted (the eight queues of
 the uniform model gave 6,234 wrong cells of 6,400 on an 80 x 80 patchwork); a heap is exact
 whatever the rates, and one entry per cell (not per message) keeps it small and lets a cell's
-eight departures be recomputed from its class instead of stored. A calendar or radix queue pays
+K departures be recomputed from its class instead of stored. A calendar or radix queue pays
 only with a known spread of delays, which a patchwork of fuels from grass to timber litter does
 not have. Four children per node halve the depth of a binary heap; the four keys share a cache line.
 
@@ -22,7 +28,7 @@ or before t (``messages_sent``). A neighbour once ignited is never unburned agai
 decided now stays right. A cell with no useful message left *smoulders*: it leaves the heap for an
 unordered list, still burning, and turns to Ash at its last departure, which ``settle`` applies
 when the time is known to have passed it (a map, the end, or a full list); the model's end time
-counts these transitions too (``end_time_s`` in ``cellspace.py``). So a cell costs fewer than eight
+counts these transitions too (``end_time_s`` in ``cellspace.py``). So a cell costs fewer than K
 heap events: 2.7 per ignition on the uniform benchmark, 4.9 on the 53-fuel patchwork (measured,
 docs/performance.md), where most events find that their target was ignited meanwhile by a faster
 neighbour and only re-key the cell. Such an event cannot be removed without finding the heap
@@ -32,8 +38,8 @@ A departure is ``t_ref + distance / rate`` as in ``spread.py``, operation for op
 ignited under the weather in force, ``t_ref`` is its ignition and ``distance / rate`` the class's
 delay (the same float64 division); after a weather change (``change_rates``, spec eq. 5) each
 entry keeps, per direction, the distance still to go at the change (``aux_val``), or, for a
-message already gone, its departure (bit set in ``aux_done``). Entries carry their own float64
-``t_ref``, so that storing arrival times in float32 rounds the output and never the fire.
+message already gone, its departure (bit i set in ``aux_done``, an unsigned integer of at least K
+bits). Entries carry their own float64 ``t_ref``, so that storing arrival times in float32 rounds the output and never the fire.
 
 Compiled without numba's runtime (``_nrt=False``): the front allocates nothing, and the runtime's
 atomic reference counts on the arrays handed between the inlined helpers took half the time.
@@ -42,7 +48,13 @@ atomic reference counts on the arrays handed between the inlined helpers took ha
 from __future__ import annotations
 
 import numpy as np
+from typing import Any, NamedTuple
+
 from numba import njit
+
+from firedevs.errors import ModelError
+from firedevs.fire import Neighbourhood, neighbour_offsets
+from firedevs.forest.spread import move_paths
 
 UNBURNED = 0
 NONFLAMMABLE = 1
@@ -61,9 +73,6 @@ LARGEST = 2
 SMOULDERING = 3
 COUNTERS = 4
 
-_D_ROW = np.array([-1, -1, 0, 1, 1, 1, 0, -1], dtype=np.int64)
-_D_COL = np.array([0, 1, 1, 1, 0, -1, -1, -1], dtype=np.int64)
-
 #: An entry's cell and class share one int64: cell | class << _CLASS_SHIFT (a grid has fewer than
 #: 2^31 cells, a landscape fewer than 2^32 classes), so that running an entry reads no class index.
 _CLASS_SHIFT = 31
@@ -71,6 +80,30 @@ _CELL_MASK = (1 << _CLASS_SHIFT) - 1
 #: The most cells and site classes the packing allows (checked by ``cellspace.CellSpaceState``).
 MAX_CELLS = 1 << _CLASS_SHIFT
 MAX_CLASSES = 1 << 32
+
+
+def _move_table(neighbourhood: Neighbourhood) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, int]:
+    """The moves of ``neighbourhood`` as the front reads them: (d_row, d_col) of each move (arrays of
+    K), the cells each move's segment crosses (``spread.move_paths``: P per move, P the most of any
+    move, padded with (0, 0), the sender itself, which is burning whenever it sends and so never
+    nonflammable; move i's are entries i P to (i + 1) P - 1 of two arrays of K P), and P."""
+    offsets, paths = neighbour_offsets(neighbourhood), move_paths(neighbourhood)
+    per_move = max(len(path) for path in paths)
+    padded = [path + ((0, 0),) * (per_move - len(path)) for path in paths]
+    cells = np.array([cell for path in padded for cell in path], dtype=np.int64).reshape(-1, 2)
+    moves = np.array(offsets, dtype=np.int64)
+    return moves[:, 0].copy(), moves[:, 1].copy(), cells[:, 0].copy(), cells[:, 1].copy(), per_move
+
+
+# Module constants, which numba compiles into the front as constant data. Read from global arrays
+# chosen by a constant K, the 8-neighbour loops are as fast as with the 8 moves written out; the moves
+# passed in as tuples cost 10 %, as arrays 13 % (CPU time of the uniform 2,000 x 2,000 fire, measured
+# side by side). One table per member of Neighbourhood: `_moves` and `_cells_per_path` know no other.
+_D_ROW_8, _D_COL_8, _PATH_ROW_8, _PATH_COL_8, _PATH_8 = _move_table(Neighbourhood.MOORE_8)
+_D_ROW_16, _D_COL_16, _PATH_ROW_16, _PATH_COL_16, _PATH_16 = _move_table(Neighbourhood.KNIGHT_16)
+_D_ROW_24, _D_COL_24, _PATH_ROW_24, _PATH_COL_24, _PATH_24 = _move_table(Neighbourhood.SQUARE_24)
+if sorted(int(n) for n in Neighbourhood) != [8, 16, 24]:
+    raise ModelError(f"the front has move tables for 8, 16 and 24 moves, not for {list(Neighbourhood)}")
 
 _JIT = {"cache": True, "_nrt": False}
 _INLINE = {"cache": True, "inline": "always", "_nrt": False}
@@ -91,17 +124,54 @@ def _departure(i, k, t_ref, aux, tables):
 
 
 @njit(**_INLINE)
-def _next(cell, k, t_ref, aux, t, strict, rows, cols, phase, tables):
+def _moves(n_moves):
+    """The arrays of ``_move_table`` for the neighbourhood of ``n_moves`` moves (a constant where compiled)."""
+    if n_moves == 8:
+        return _D_ROW_8, _D_COL_8, _PATH_ROW_8, _PATH_COL_8
+    if n_moves == 16:
+        return _D_ROW_16, _D_COL_16, _PATH_ROW_16, _PATH_COL_16
+    return _D_ROW_24, _D_COL_24, _PATH_ROW_24, _PATH_COL_24
+
+
+@njit(**_INLINE)
+def _cells_per_path(n_moves):
+    """P of ``_move_table``, apart from the arrays so that it folds to a constant where compiled (read
+    from the same tuple as the arrays it did not, and without ``_path_open``'s early return for P = 0
+    the empty loop was not removed either: each cost the 8-neighbour loops 5 to 6 %, measured)."""
+    if n_moves == 8:
+        return _PATH_8
+    if n_moves == 16:
+        return _PATH_16
+    return _PATH_24
+
+
+@njit(**_INLINE)
+def _path_open(row, col, i, n_moves, cols, phase):
+    """Whether no cell that the segment of move ``i`` from (row, col) crosses is nonflammable (the
+    move-path rule, ``spread.move_paths``); the move's end must be inside the grid."""
+    per_move = _cells_per_path(n_moves)
+    if per_move == 0:  # the 8 neighbours: this returns before any loop is compiled
+        return True
+    _, _, path_row, path_col = _moves(n_moves)
+    for p in range(i * per_move, (i + 1) * per_move):
+        if phase[(row + path_row[p]) * cols + col + path_col[p]] == NONFLAMMABLE:
+            return False
+    return True
+
+
+@njit(**_INLINE)
+def _next(cell, k, t_ref, aux, t, strict, rows, cols, n_moves, phase, tables):
     """(earliest departure after ``t``, or at ``t`` unless ``strict``, toward an unburned neighbour
-    (inf if none), last departure of all (-inf if the cell has no neighbour)) of ``cell``, of class ``k``."""
+    (inf if none), last departure of all (-inf if the cell has no open move)) of ``cell``, of class ``k``."""
     row = cell // cols
     col = cell - row * cols
     useful = np.inf
     last = -np.inf
-    for i in range(8):
-        r = row + _D_ROW[i]
-        c = col + _D_COL[i]
-        if 0 <= r < rows and 0 <= c < cols:
+    d_row, d_col, _, _ = _moves(n_moves)
+    for i in range(n_moves):
+        r = row + d_row[i]
+        c = col + d_col[i]
+        if 0 <= r < rows and 0 <= c < cols and _path_open(row, col, i, n_moves, cols, phase):
             dep = _departure(i, k, t_ref, aux, tables)
             if dep > last:
                 last = dep
@@ -170,7 +240,7 @@ def _place(cell, k, t_ref, aux, useful, last, t, phase, heap, smoulder, counters
 
 
 @njit(**_INLINE)
-def ignite(cell, t, rows, cols, arrival, phase, classes, tables, heap, smoulder, counters):
+def ignite(cell, t, rows, cols, n_moves, arrival, phase, classes, tables, heap, smoulder, counters):
     """Ignite ``cell`` at ``t`` if it is unburned (the heap and the list must have room for one entry)."""
     if phase[cell] != UNBURNED:
         return
@@ -178,32 +248,36 @@ def ignite(cell, t, rows, cols, arrival, phase, classes, tables, heap, smoulder,
     counters[IGNITED] += 1
     phase[cell] = BURNING
     k = classes[cell]
-    useful, last = _next(cell, k, t, -1, t, False, rows, cols, phase, tables)
+    useful, last = _next(cell, k, t, -1, t, False, rows, cols, n_moves, phase, tables)
     _place(cell, k, t, -1, useful, last, t, phase, heap, smoulder, counters)
 
 
-@njit(**_JIT)
-def ignite_cell(cell, t, rows, cols, arrival, phase, classes, tables, heap, smoulder, counters):
+@njit(**_INLINE)
+def _ignite_cell(cell, t, rows, cols, n_moves, arrival, phase, classes, tables, heap, smoulder, counters):
     """``ignite`` for the igniter's orders (called from Python)."""
-    ignite(cell, t, rows, cols, arrival, phase, classes, tables, heap, smoulder, counters)
+    ignite(cell, t, rows, cols, n_moves, arrival, phase, classes, tables, heap, smoulder, counters)
 
 
-@njit(**_JIT)
-def run_events(t_limit, at_least_one, rows, cols, arrival, phase, classes, tables, heap, smoulder, counters,
-               result):  # fmt: skip
+@njit(**_INLINE)
+def _run_events(t_limit, at_least_one, rows, cols, n_moves, arrival, phase, classes, tables, heap, smoulder,
+               counters, result):  # fmt: skip
     """Run every event before ``t_limit`` (and, with ``at_least_one``, the next one whatever its
     time). ``result`` gets [events run, time of the last]. Returns DONE, or NEED_ROOM when the heap
     or the smouldering list might overflow."""
     h_key, h_tref, h_cell, h_aux = heap
     heap_capacity = h_key.shape[0]
     smoulder_capacity = smoulder[0].shape[0]
+    # An event ignites at most one cell per move (each an entry of the heap or the list), and its
+    # own cell may join the list.
+    d_row, d_col, _, _ = _moves(n_moves)
+    room = n_moves
     sent = 0
     last_event = -np.inf
     while counters[SIZE] > 0:
         t = h_key[0]
         if t >= t_limit and not (at_least_one and sent == 0):
             break
-        if counters[SIZE] + 8 > heap_capacity or counters[SMOULDERING] + 9 > smoulder_capacity:
+        if counters[SIZE] + room > heap_capacity or counters[SMOULDERING] + room + 1 > smoulder_capacity:
             result[0] = sent
             result[1] = last_event
             return NEED_ROOM
@@ -216,10 +290,10 @@ def run_events(t_limit, at_least_one, rows, cols, arrival, phase, classes, table
         # Igniting a neighbour changes no other direction's neighbour.
         useful = np.inf
         last = -np.inf
-        for i in range(8):
-            r = row + _D_ROW[i]
-            c = col + _D_COL[i]
-            if 0 <= r < rows and 0 <= c < cols:
+        for i in range(n_moves):
+            r = row + d_row[i]
+            c = col + d_col[i]
+            if 0 <= r < rows and 0 <= c < cols and _path_open(row, col, i, n_moves, cols, phase):
                 dep = _departure(i, k, t_ref, aux, tables)
                 if dep > last:
                     last = dep
@@ -227,7 +301,8 @@ def run_events(t_limit, at_least_one, rows, cols, arrival, phase, classes, table
                 if phase[neighbour] == UNBURNED:
                     if dep == t:
                         # New entries have keys >= t: the cell being run stays at the top.
-                        ignite(neighbour, t, rows, cols, arrival, phase, classes, tables, heap, smoulder, counters)
+                        ignite(neighbour, t, rows, cols, n_moves, arrival, phase, classes, tables, heap, smoulder,
+                               counters)  # fmt: skip
                     elif t < dep < useful:
                         useful = dep
         if useful < np.inf:
@@ -266,7 +341,8 @@ def settle(t, phase, smoulder, counters, marks):
 
 
 @njit(**_INLINE)
-def _keep_distances(e, t_change, packed, t_ref, aux, distances, rows, cols, old_tables, new_val, new_done):
+def _keep_distances(e, t_change, packed, t_ref, aux, distances, rows, cols, n_moves, phase, old_tables, new_val,
+                    new_done):  # fmt: skip
     """Row ``e`` of the new distances of an entry at a weather change (spec eq. 5)."""
     old_rates, old_val = old_tables[1], old_tables[2]
     cell = packed & _CELL_MASK
@@ -274,10 +350,11 @@ def _keep_distances(e, t_change, packed, t_ref, aux, distances, rows, cols, old_
     row = cell // cols
     col = cell - row * cols
     done = 0
-    for i in range(8):
-        r = row + _D_ROW[i]
-        c = col + _D_COL[i]
-        if 0 <= r < rows and 0 <= c < cols:
+    d_row, d_col, _, _ = _moves(n_moves)
+    for i in range(n_moves):
+        r = row + d_row[i]
+        c = col + d_col[i]
+        if 0 <= r < rows and 0 <= c < cols and _path_open(row, col, i, n_moves, cols, phase):
             dep = _departure(i, k, t_ref, aux, old_tables)
             if dep <= t_change:  # gone at or before the change (the modular cell sends it first)
                 done |= 1 << i
@@ -289,8 +366,8 @@ def _keep_distances(e, t_change, packed, t_ref, aux, distances, rows, cols, old_
     new_done[e] = done
 
 
-@njit(**_JIT)
-def change_rates(t_change, distances, old_tables, new_tables, rows, cols, phase, heap, smoulder,
+@njit(**_INLINE)
+def _change_rates(t_change, distances, old_tables, new_tables, rows, cols, n_moves, phase, heap, smoulder,
                  new_heap, new_smoulder, cells, counters, marks):  # fmt: skip
     """A weather change at ``t_change``: each message not yet gone keeps the distance still to go
     (spec eq. 5) and goes on at the new rate. Every burning cell (heap and smouldering list, whose
@@ -299,13 +376,13 @@ def change_rates(t_change, distances, old_tables, new_tables, rows, cols, phase,
     new_val, new_done = new_tables[2], new_tables[3]
     e = 0
     for j in range(counters[SIZE]):
-        _keep_distances(e, t_change, heap[2][j], heap[1][j], heap[3][j], distances, rows, cols, old_tables, new_val,
-                        new_done)  # fmt: skip
+        _keep_distances(e, t_change, heap[2][j], heap[1][j], heap[3][j], distances, rows, cols, n_moves, phase,
+                        old_tables, new_val, new_done)  # fmt: skip
         cells[e] = heap[2][j]
         e += 1
     for j in range(counters[SMOULDERING]):
-        _keep_distances(e, t_change, smoulder[2][j], smoulder[1][j], smoulder[3][j], distances, rows, cols,
-                        old_tables, new_val, new_done)  # fmt: skip
+        _keep_distances(e, t_change, smoulder[2][j], smoulder[1][j], smoulder[3][j], distances, rows, cols, n_moves,
+                        phase, old_tables, new_val, new_done)  # fmt: skip
         cells[e] = smoulder[2][j]
         e += 1
     counters[SIZE] = 0
@@ -313,14 +390,14 @@ def change_rates(t_change, distances, old_tables, new_tables, rows, cols, phase,
     for j in range(e):
         cell = cells[j] & _CELL_MASK
         k = cells[j] >> _CLASS_SHIFT
-        useful, last = _next(cell, k, t_change, j, t_change, False, rows, cols, phase, new_tables)
+        useful, last = _next(cell, k, t_change, j, t_change, False, rows, cols, n_moves, phase, new_tables)
         if useful == np.inf and last <= t_change and last > marks[0]:
             marks[0] = last  # its last message left at the change: Ash then
         _place(cell, k, t_change, j, useful, last, t_change, phase, new_heap, new_smoulder, counters)
 
 
 @njit(**_INLINE)
-def _sent_by(t, rows, cols, tables, s_tref, s_cell, s_aux, count, out_cells, out_sent, e, latest):
+def _sent_by(t, rows, cols, n_moves, phase, tables, s_tref, s_cell, s_aux, count, out_cells, out_sent, e, latest):
     for j in range(count):
         t_ref, packed, aux = s_tref[j], s_cell[j], s_aux[j]
         cell = packed & _CELL_MASK
@@ -328,10 +405,11 @@ def _sent_by(t, rows, cols, tables, s_tref, s_cell, s_aux, count, out_cells, out
         row = cell // cols
         col = cell - row * cols
         sent = 0
-        for i in range(8):
-            r = row + _D_ROW[i]
-            c = col + _D_COL[i]
-            if not (0 <= r < rows and 0 <= c < cols):
+        d_row, d_col, _, _ = _moves(n_moves)
+        for i in range(n_moves):
+            r = row + d_row[i]
+            c = col + d_col[i]
+            if not (0 <= r < rows and 0 <= c < cols and _path_open(row, col, i, n_moves, cols, phase)):
                 sent += 1
             else:
                 dep = _departure(i, k, t_ref, aux, tables)
@@ -345,14 +423,55 @@ def _sent_by(t, rows, cols, tables, s_tref, s_cell, s_aux, count, out_cells, out
     return e, latest
 
 
-@njit(**_JIT)
-def messages_sent(t, rows, cols, tables, heap, smoulder, counters, out_cells, out_sent):
-    """For each burning cell (heap, then smouldering list), how many of its 8 messages have left by
-    ``t``, a message to outside the grid counting as sent (as in the modular form). Returns the
-    time the last of them left (-inf if none): the skipped messages are transitions of the
-    modular form too."""
-    e, latest = _sent_by(t, rows, cols, tables, heap[1], heap[2], heap[3], counters[SIZE], out_cells,
+@njit(**_INLINE)
+def _messages_sent(t, rows, cols, n_moves, phase, tables, heap, smoulder, counters, out_cells, out_sent):
+    """For each burning cell (heap, then smouldering list), how many of its K messages have left by
+    ``t``, a message to outside the grid or along a closed move counting as sent (as in the modular
+    form). Returns the time the last of them left (-inf if none): the skipped messages are
+    transitions of the modular form too."""
+    e, latest = _sent_by(t, rows, cols, n_moves, phase, tables, heap[1], heap[2], heap[3], counters[SIZE], out_cells,
                          out_sent, 0, -np.inf)  # fmt: skip
-    e, latest = _sent_by(t, rows, cols, tables, smoulder[1], smoulder[2], smoulder[3],
+    e, latest = _sent_by(t, rows, cols, n_moves, phase, tables, smoulder[1], smoulder[2], smoulder[3],
                          counters[SMOULDERING], out_cells, out_sent, e, latest)  # fmt: skip
     return latest
+
+
+class Front(NamedTuple):
+    """The front's entry points compiled for one neighbourhood (its count of moves a constant in them)."""
+
+    ignite_cell: Any
+    run_events: Any
+    change_rates: Any
+    messages_sent: Any
+
+
+def _compiled(n_moves: int) -> Front:
+    """The entry points for ``n_moves`` moves: wrappers whose ``n_moves`` is a constant, so that numba
+    compiles one version of the loops per neighbourhood (and caches each: the closure's value is part
+    of the cache's key)."""
+
+    @njit(**_JIT)
+    def ignite_cell(cell, t, rows, cols, arrival, phase, classes, tables, heap, smoulder, counters):
+        _ignite_cell(cell, t, rows, cols, n_moves, arrival, phase, classes, tables, heap, smoulder, counters)
+
+    @njit(**_JIT)
+    def run_events(t_limit, at_least_one, rows, cols, arrival, phase, classes, tables, heap, smoulder, counters,
+                   result):  # fmt: skip
+        return _run_events(t_limit, at_least_one, rows, cols, n_moves, arrival, phase, classes, tables, heap,
+                           smoulder, counters, result)  # fmt: skip
+
+    @njit(**_JIT)
+    def change_rates(t_change, distances, old_tables, new_tables, rows, cols, phase, heap, smoulder, new_heap,
+                     new_smoulder, cells, counters, marks):  # fmt: skip
+        _change_rates(t_change, distances, old_tables, new_tables, rows, cols, n_moves, phase, heap, smoulder,
+                      new_heap, new_smoulder, cells, counters, marks)  # fmt: skip
+
+    @njit(**_JIT)
+    def messages_sent(t, rows, cols, phase, tables, heap, smoulder, counters, out_cells, out_sent):
+        return _messages_sent(t, rows, cols, n_moves, phase, tables, heap, smoulder, counters, out_cells, out_sent)
+
+    return Front(ignite_cell, run_events, change_rates, messages_sent)
+
+
+#: The compiled front of each neighbourhood, by its count of moves.
+FRONTS = {int(neighbourhood): _compiled(int(neighbourhood)) for neighbourhood in Neighbourhood}

@@ -5,10 +5,11 @@ Cells are state variables in compact arrays and ignitions pass directly from cel
 as messages. Its inputs are ignition orders and rates tables (X = {ignite, inParam}); it has no
 output (Y is empty), so its internal events are invisible outside it and it implements the
 kernel's ``internal_run``: given the time of the next event elsewhere, it runs every one of its
-own events before it in one compiled call (``_front.run_events``). The next event is the top of a
-heap over the burning cells (``_front``), not found by scanning every cell as the spec's delta_int
-does. Each cell spreads at the rates of its own site class (``rates.py``) under the weather in
-force; a weather change (inParam) recomputes every burning cell's departures from its own class.
+own events before it in one compiled call (``_front.FRONTS[K].run_events``, K the moves of the
+scenario's neighbourhood: 8, 16 or 24). The next event is the top of a heap over the burning cells
+(``_front``), not found by scanning every cell as the spec's delta_int does. Each cell spreads at
+the rates of its own site class (``rates.py``) under the weather in force; a weather change
+(inParam) recomputes every burning cell's departures from its own class.
 """
 
 from __future__ import annotations
@@ -20,7 +21,6 @@ import numpy as np
 
 from firedevs.devs import Atomic, Coupled, InPort, Inputs, time_until
 from firedevs.errors import InvalidInputError
-from firedevs.fire import Neighbourhood
 from firedevs.forest import _front, rates
 from firedevs.forest.components import GISInterface, Igniter, IgnitionOrder, RatesTable, RothermelModel
 from firedevs.forest.rates import LandscapeRates
@@ -39,27 +39,28 @@ class CellSpaceState:
     force and the front (a heap and a list of smouldering cells, see ``_front``)."""
 
     __slots__ = (
-        "rows", "cols", "landscape_rates", "weather_index", "arrival", "phase", "classes", "tables",
-        "heap", "smoulder", "counters", "marks", "clock", "result",
+        "rows", "cols", "n_moves", "front", "landscape_rates", "weather_index", "arrival", "phase", "classes",
+        "tables", "heap", "smoulder", "counters", "marks", "clock", "result",
     )  # fmt: skip
 
     def __init__(self, scenario: Scenario, landscape_rates: LandscapeRates, precision: TimePrecision) -> None:
         rows, cols = scenario.grid.rows, scenario.grid.cols
-        if landscape_rates.neighbourhood is not Neighbourhood.MOORE_8:
-            raise InvalidInputError(f"the atomic form runs the 8-neighbourhood only, got [run] neighbourhood = "
-                                    f"{int(landscape_rates.neighbourhood)}")  # fmt: skip
         if rows * cols > _front.MAX_CELLS or landscape_rates.class_count > _front.MAX_CLASSES:
             raise InvalidInputError(f"the atomic form holds at most {_front.MAX_CELLS:,} cells and "
                                     f"{_front.MAX_CLASSES:,} site classes, got {rows * cols:,} and "
                                     f"{landscape_rates.class_count:,}")  # fmt: skip
         self.rows, self.cols = rows, cols
+        self.n_moves = int(landscape_rates.neighbourhood)
+        self.front = _front.FRONTS[self.n_moves]
         self.landscape_rates = landscape_rates
         self.classes = landscape_rates.classes
         count = max(landscape_rates.class_count, 1)
         self.weather_index = -1
-        # (the 8 neighbour distances, rates, distances kept at the last change, their done bits): no
-        # spread until the Rothermel model's first table comes.
-        self.tables = (landscape_rates.distances_m, np.zeros((count, 8)), np.zeros((0, 8)), np.zeros(0, np.uint8))
+        moves = self.n_moves
+        # (the K move distances, rates, distances kept at the last change, their done bits): no spread
+        # until the Rothermel model's first table comes.
+        self.tables = (landscape_rates.distances_m, np.zeros((count, moves)), np.zeros((0, moves)),
+                       np.zeros(0, _done_bits(moves)))  # fmt: skip
         self.arrival = np.full(rows * cols, np.nan, dtype=np.dtype(precision.value))
         self.phase = np.zeros(rows * cols, dtype=np.uint8)
         self.phase[landscape_rates.nonflammable()] = _front.NONFLAMMABLE
@@ -86,9 +87,10 @@ class CellSpaceState:
         """Settle the smouldering cells up to ``time_s`` (a time the run has reached), then double
         whichever of the heap and the list is more than half full."""
         self.settle(time_s)
-        if 2 * (self.counters[_front.SIZE] + 8) > self.heap[0].shape[0]:
+        room = self.n_moves  # as run_events checks: an event adds at most K entries, and its own cell
+        if 2 * (self.counters[_front.SIZE] + room) > self.heap[0].shape[0]:
             self.heap = _grown(self.heap)
-        if 2 * (self.counters[_front.SMOULDERING] + 9) > self.smoulder[0].shape[0]:
+        if 2 * (self.counters[_front.SMOULDERING] + room + 1) > self.smoulder[0].shape[0]:
             self.smoulder = _grown(self.smoulder)
 
     def settle(self, time_s: float) -> None:
@@ -101,16 +103,16 @@ class CellSpaceState:
     def ignite(self, cell: int, time_s: float) -> None:
         if self.size + 1 > self.heap[0].shape[0] or self.counters[_front.SMOULDERING] + 1 > self.smoulder[0].shape[0]:
             self.make_room(-math.inf)
-        _front.ignite_cell(cell, time_s, self.rows, self.cols, self.arrival, self.phase, self.classes, self.tables,
-                           self.heap, self.smoulder, self.counters)  # fmt: skip
+        self.front.ignite_cell(cell, time_s, self.rows, self.cols, self.arrival, self.phase, self.classes,
+                               self.tables, self.heap, self.smoulder, self.counters)  # fmt: skip
 
     def run(self, t_limit: float, at_least_one: bool) -> tuple[int, float]:
         """Run the front's events before ``t_limit``; (events run, time of the last one)."""
         sent, last = 0, -math.inf
         while True:
-            status = _front.run_events(
-                t_limit, at_least_one and sent == 0, self.rows, self.cols, self.arrival, self.phase, self.classes,
-                self.tables, self.heap, self.smoulder, self.counters, self.result,
+            status = self.front.run_events(
+                t_limit, at_least_one and sent == 0, self.rows, self.cols, self.arrival, self.phase,
+                self.classes, self.tables, self.heap, self.smoulder, self.counters, self.result,
             )  # fmt: skip
             if self.result[0]:
                 sent += int(self.result[0])
@@ -128,12 +130,13 @@ class CellSpaceState:
             rates = table.rates_mps[weather_index]
         else:
             rates = self.tables[1]
-        new_tables = (table.distances_m, rates, np.empty((burning, 8)), np.zeros(burning, dtype=np.uint8))
+        moves = self.n_moves
+        new_tables = (table.distances_m, rates, np.empty((burning, moves)), np.zeros(burning, _done_bits(moves)))
         capacity = max(self.heap[0].shape[0], self.smoulder[0].shape[0], burning + 16)
         heap, smoulder = _entries(capacity), _entries(capacity)
-        _front.change_rates(time_s, table.distances_m, self.tables, new_tables, self.rows, self.cols, self.phase,
-                            self.heap, self.smoulder, heap, smoulder, np.empty(burning, np.int64), self.counters,
-                            self.marks)  # fmt: skip
+        self.front.change_rates(time_s, table.distances_m, self.tables, new_tables, self.rows, self.cols, self.phase,
+                                self.heap, self.smoulder, heap, smoulder, np.empty(burning, np.int64), self.counters,
+                                self.marks)  # fmt: skip
         self.tables, self.heap, self.smoulder = new_tables, heap, smoulder
         self.weather_index = weather_index
 
@@ -144,8 +147,8 @@ class CellSpaceState:
         self.settle(time_s)
         burning = self.burning
         cells, sent = np.empty(burning, dtype=np.int64), np.empty(burning, dtype=np.int64)
-        latest = _front.messages_sent(time_s, self.rows, self.cols, self.tables, self.heap, self.smoulder,
-                                      self.counters, cells, sent)  # fmt: skip
+        latest = self.front.messages_sent(time_s, self.rows, self.cols, self.phase, self.tables, self.heap,
+                                          self.smoulder, self.counters, cells, sent)  # fmt: skip
         return cells, sent, float(latest)
 
     def end_time_s(self, time_s: float) -> float:
@@ -167,6 +170,14 @@ class CellSpaceState:
         holds; the front divides each distance by its rate when it needs a departure."""
         arrays = [self.arrival, self.phase, *self.tables[2:], *self.heap, *self.smoulder, self.counters, self.marks]
         return sum(array.nbytes for array in arrays if array.base is None)
+
+
+def _done_bits(moves: int) -> type[np.unsignedinteger]:
+    """The smallest unsigned integer with a bit per move (the done bits of a weather change)."""
+    for dtype in (np.uint8, np.uint16, np.uint32):
+        if moves <= 8 * np.dtype(dtype).itemsize:
+            return dtype
+    raise InvalidInputError(f"the atomic form's front holds at most 32 moves per cell, got {moves}")
 
 
 def _entries(capacity: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
