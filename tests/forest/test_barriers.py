@@ -40,9 +40,6 @@ from ..gis.test_vectors import _write
 from .oracle import arrival_times
 
 NEIGHBOURHOODS = (8, 16, 24)
-# The atomic form refuses 16 and 24 until the front's support for them is merged.
-NEEDS_ATOMIC_K = pytest.mark.skip(reason="the atomic form refuses neighbourhoods other than 8 until the front "
-                                         "branch's 16/24 support is merged")  # fmt: skip
 # Lines across the grid in grid space (col, row), from the north-west towards the south-east: through the grid's
 # vertices (a supercover of whole diagonal squares) and a hair off them (cells meeting the line at corners).
 LINES = {
@@ -59,8 +56,7 @@ def _map(col: float, row: float) -> tuple[float, float]:
 
 def _cases(forms: list[tuple[Form, int]]) -> list:
     """(form, grid side, neighbourhood) for each form and neighbourhood."""
-    return [pytest.param(form, side, k, marks=NEEDS_ATOMIC_K if form is Form.ATOMIC and k != 8 else (),
-                         id=f"{form.value}-K{k}") for form, side in forms for k in NEIGHBOURHOODS]  # fmt: skip
+    return [pytest.param(form, side, k, id=f"{form.value}-K{k}") for form, side in forms for k in NEIGHBOURHOODS]
 
 
 def _side_of_line(line: tuple, rows: int, cols: int) -> np.ndarray:

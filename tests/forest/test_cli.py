@@ -500,11 +500,6 @@ def test_compare_bad_landscape_starts_no_worker(tmp_path: Path) -> None:
 
 # --- --neighbourhood -------------------------------------------------------------------------------------
 
-# Until both forms run 16 and 24 neighbours (the front's and the coupled form's work), they refuse them.
-NEEDS_BOTH_FORMS_K = pytest.mark.skip(reason="both forms refuse neighbourhoods other than 8 until the front "
-                                             "and coupled branches with 16/24 support are merged")  # fmt: skip
-
-
 def _run_args(*argv: str) -> tuple:
     """The scenario `firedevs run` would simulate for these arguments, and its warnings (nothing simulated)."""
     from firedevs.cli import build_parser
@@ -572,7 +567,6 @@ def test_the_neighbourhood_of_a_farsite_project(tmp_path: Path) -> None:
         _run_args(str(toml))
 
 
-@NEEDS_BOTH_FORMS_K
 @pytest.mark.parametrize("count", [16, 24])
 def test_run_and_compare_with_a_larger_neighbourhood(tiny: Path, tmp_path: Path, count: int,
                                                      capsys: pytest.CaptureFixture[str]) -> None:  # fmt: skip

@@ -34,8 +34,6 @@ from tests.forest.test_equivalence import assert_same_fire
 from tests.forest.test_oracle import _weather, assert_matches_oracle, on_landscape
 
 LARGER = (Neighbourhood.KNIGHT_16, Neighbourhood.SQUARE_24)
-NEEDS_K = pytest.mark.skip(reason="the atomic form refuses neighbourhoods other than 8 until the front branch's "
-                                  "16/24 support is merged")  # fmt: skip
 
 
 def _with_neighbourhood(scenarios: st.SearchStrategy[Scenario]) -> st.SearchStrategy[Scenario]:
@@ -47,7 +45,6 @@ def _with_neighbourhood(scenarios: st.SearchStrategy[Scenario]) -> st.SearchStra
 # --- Both forms, cell for cell ---------------------------------------------------------------------------------
 
 
-@NEEDS_K
 @settings(max_examples=200, derandomize=True, deadline=None, database=None,
           suppress_health_check=[HealthCheck.too_slow])  # fmt: skip
 @given(_with_neighbourhood(heterogeneous_scenarios()))
@@ -56,7 +53,6 @@ def test_both_forms_give_the_same_fire_with_16_and_24_neighbours(scenario: Scena
     assert_same_fire(simulate(scenario, Form.COUPLED), simulate(scenario, Form.ATOMIC))
 
 
-@NEEDS_K
 @pytest.mark.parametrize("neighbourhood", LARGER, ids=lambda n: f"K{int(n)}")
 @pytest.mark.parametrize("seed", [0, 1])
 def test_both_forms_agree_on_a_larger_patchwork(seed: int, neighbourhood: Neighbourhood) -> None:
@@ -76,7 +72,6 @@ def test_both_forms_agree_on_a_larger_patchwork(seed: int, neighbourhood: Neighb
 NO_SHRINK = (Phase.explicit, Phase.generate)
 
 
-@NEEDS_K
 @settings(max_examples=60, phases=NO_SHRINK, derandomize=True, deadline=None, database=None)
 @given(_with_neighbourhood(landscapes.heterogeneous_scenarios(max_side=40)))
 def test_the_atomic_form_matches_the_oracle_with_16_and_24_neighbours(scenario: Scenario) -> None:
@@ -89,7 +84,6 @@ def test_the_coupled_form_matches_the_oracle_with_16_and_24_neighbours(scenario:
     assert_matches_oracle(scenario, Form.COUPLED)
 
 
-@NEEDS_K
 @pytest.mark.parametrize("neighbourhood", LARGER, ids=lambda n: f"K{int(n)}")
 def test_the_front_is_exact_on_a_large_patchwork(neighbourhood: Neighbourhood) -> None:
     """The atomic form on 100 x 120 cells of 30 m: every fuel of the tests, slopes to 45 degrees, a road with
@@ -169,7 +163,6 @@ def test_orientation_errors_by_hand_for_8_neighbours() -> None:
 # --- FARSITE's flatland runs per neighbourhood -----------------------------------------------------------------------
 
 
-@NEEDS_K
 @pytest.mark.parametrize("neighbourhood", LARGER, ids=lambda n: f"K{int(n)}")
 def test_farsite_flatland_per_neighbourhood(neighbourhood: Neighbourhood) -> None:
     """The README's table for 16 and 24 neighbours, every parameter from the projects' files: Sorensen >= 0.95
