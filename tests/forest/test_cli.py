@@ -589,3 +589,11 @@ def test_run_and_compare_with_a_larger_neighbourhood(tiny: Path, tmp_path: Path,
     capsys.readouterr()
     assert main(["compare", str(tiny), "--neighbourhood", str(count), "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["identical"] is True
+
+
+def test_ensemble_runs_the_neighbourhood_asked_for(tmp_path: Path) -> None:
+    """`ensemble --neighbourhood 16`: the ensemble's own scenario.toml (what every run simulated) says 16."""
+    out = tmp_path / "ensemble"
+    assert main(["ensemble", "paper-60", "--runs", "2", "--workers", "1", "--until", "200", "--neighbourhood", "16",
+                 "--out", str(out)]) == 0  # fmt: skip
+    assert load_scenario(out / "scenario.toml").neighbourhood == 16
