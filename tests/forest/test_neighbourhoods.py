@@ -53,6 +53,32 @@ def test_both_forms_give_the_same_fire_with_16_and_24_neighbours(scenario: Scena
     assert_same_fire(simulate(scenario, Form.COUPLED), simulate(scenario, Form.ATOMIC))
 
 
+def test_the_generated_scenarios_draw_both_neighbourhoods_and_closed_moves() -> None:
+    """The strategy above reaches 16 and 24, and landscapes where a long move is closed by the move-path rule
+    (a nonflammable cell between two flammable ones a move apart), the case the rule is there for."""
+    from firedevs.fire import neighbour_offsets
+    from firedevs.forest.spread import move_paths
+
+    seen = {"16": False, "24": False, "closed move": False}
+
+    @settings(max_examples=200, derandomize=True, deadline=None, database=None)
+    @given(_with_neighbourhood(heterogeneous_scenarios()))
+    def collect(scenario: Scenario) -> None:
+        seen[str(int(scenario.neighbourhood))] = True
+        blocked = scenario.cell_landscape().nonflammable()
+        rows, cols = blocked.shape
+        for (d_row, d_col), path in zip(neighbour_offsets(scenario.neighbourhood),
+                                        move_paths(scenario.neighbourhood), strict=True):  # fmt: skip
+            for row in range(rows):
+                for col in range(cols):
+                    r, c = row + d_row, col + d_col
+                    if path and 0 <= r < rows and 0 <= c < cols and not blocked[row, col] and not blocked[r, c]:
+                        seen["closed move"] |= any(blocked[row + pr, col + pc] for pr, pc in path)
+
+    collect()
+    assert all(seen.values()), seen
+
+
 @pytest.mark.parametrize("neighbourhood", LARGER, ids=lambda n: f"K{int(n)}")
 @pytest.mark.parametrize("seed", [0, 1])
 def test_both_forms_agree_on_a_larger_patchwork(seed: int, neighbourhood: Neighbourhood) -> None:
@@ -72,13 +98,13 @@ def test_both_forms_agree_on_a_larger_patchwork(seed: int, neighbourhood: Neighb
 NO_SHRINK = (Phase.explicit, Phase.generate)
 
 
-@settings(max_examples=60, phases=NO_SHRINK, derandomize=True, deadline=None, database=None)
+@settings(max_examples=100, phases=NO_SHRINK, derandomize=True, deadline=None, database=None)
 @given(_with_neighbourhood(landscapes.heterogeneous_scenarios(max_side=40)))
 def test_the_atomic_form_matches_the_oracle_with_16_and_24_neighbours(scenario: Scenario) -> None:
     assert_matches_oracle(scenario, Form.ATOMIC)
 
 
-@settings(max_examples=25, phases=NO_SHRINK, derandomize=True, deadline=None, database=None)
+@settings(max_examples=60, phases=NO_SHRINK, derandomize=True, deadline=None, database=None)
 @given(_with_neighbourhood(landscapes.heterogeneous_scenarios(max_side=16)))
 def test_the_coupled_form_matches_the_oracle_with_16_and_24_neighbours(scenario: Scenario) -> None:
     assert_matches_oracle(scenario, Form.COUPLED)
