@@ -8,7 +8,9 @@ distance, its rate's column or the move-path rule wrong disagrees with it, even 
 
 Wrong implementations caught here: a form that sends a knight's move the rate of another move (the columns of
 the rates table out of order); a form that opens a long move across a nonflammable cell (the move-path rule
-ignored: the generated roads and nodata cells lie across such moves); a coupled form whose long-move messages
+ignored: the generated roads and nodata cells lie across such moves; checked on the atomic form with
+`spread.move_paths` giving no cells, patched before the front is compiled, not committed: 7 tests here fail,
+the patchworks, the large patchwork and the generated landscapes against the oracle); a coupled form whose long-move messages
 reach the wrong cell (its couplings built from the 8 offsets); map sub-phases counted of 8 messages when a cell
 sends 16 or 24 (every burning cell would show the backing fire's grey after 7 messages).
 """
