@@ -19,6 +19,11 @@ everywhere, they got 1,214 of 1,296 cells wrong on the patchwork below, 1,011 of
 steep terrain, 955 of 964 with the roads, 1,551 of 1,561 with the holes, 375 of 576 on the wet
 fuel.
 
+The oracle's 16 and 24 neighbourhoods are checked against closed forms at the end: on a calm flat landscape
+every cell at its distance in the moves' hull metric over R (a knight's-move cell at sqrt(5) sides / R, not
+the 8's 1 + sqrt(2)), a head fire along a knight's ray, 24 = 16 on uniform landscapes, a one-cell barrier
+closing the knight's moves whose segment crosses it, and its sampled move paths against the exact ones.
+
 Wrong models these tests catch (each checked by patching a model by hand, running this module and
 reverting; nothing of it committed):
 
