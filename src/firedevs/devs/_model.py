@@ -2,10 +2,17 @@
 
 Memory layout, because grids hold millions of models:
 - ports declared in a class body are shared by all its instances;
-- a coupling is stored once, on its source: ``_out_links[k]`` of a component is a flat tuple
-  ``(dst_model, dst_port, dst_model, dst_port, ...)`` for its k-th output port (the IC and EOC of
-  its parent), and ``_in_links[k]`` of a coupled model holds its EIC for its k-th input port;
-- unconnected ports share one empty tuple.
+- a coupling is stored once, on its source, in a *link table*: ``_out_links`` of a component (the
+  IC and EOC of its parent) and ``_in_links`` of a coupled model (its EIC) hold two slots per port,
+  ``table[2 k]`` and ``table[2 k + 1]`` for port k (see `port_links`):
+  - ``dst_model, dst_port`` for a port with one coupling, packed in the table (no tuple per coupling);
+  - ``None, (dst_model, dst_port, dst_model, dst_port, ...)`` for several (a list past
+    ``_SMALL_FANOUT``, which grows in place), and ``None, ()`` for none;
+  - ``None, relay`` for a port whose one coupling goes to an output port of the parent (an EOC):
+    the `_Relay` of that port, one per parent output port, shared by every component coupled to it
+    alone. The simulator writes the port's resolved route into the relay, so that the link table of
+    a flat grid's cells is their route table too (``docs/kernel.md``, "Memory").
+  The tables of the models of one class start as one shared tuple.
 """
 
 from __future__ import annotations
@@ -16,10 +23,12 @@ import weakref
 from collections.abc import Iterable, Iterator, Mapping, Sequence
 from typing import Any, NamedTuple
 
-from firedevs.devs._ports import ArrayPort, Direction, Port, type_name
+from firedevs.devs._ports import Direction, NamedPort, Port, port_array_class, type_name
 from firedevs.errors import CouplingError, ModelError
 
 INFINITY = math.inf
+#: The two slots of a port without couplings in a link table.
+_UNCONNECTED = (None, ())
 
 def time_until(now: float, target: float) -> float:
     """A time advance that lands exactly on the absolute time ``target`` from ``now``.
@@ -39,7 +48,8 @@ def time_until(now: float, target: float) -> float:
 
 
 #: What ``delta_ext`` and ``delta_conf`` receive: each input port with its bag of values (a list
-#: or tuple that may be shared with other receivers: read it, do not change it).
+#: or tuple; the bags and the mapping itself may be shared with other receivers: read them, do not
+#: change them).
 Inputs = Mapping[Port, Sequence[Any]]
 #: What ``output`` returns: each output port with its bag (a list or tuple) of values.
 Outputs = Mapping[Port, Sequence[Any]]
@@ -83,12 +93,12 @@ class Model:
 
     _class_in_ports: tuple[Port, ...] = ()
     _class_out_ports: tuple[Port, ...] = ()
-    _class_out_links: tuple[tuple[Any, ...], ...] = ()
+    _class_out_links: tuple[Any, ...] = ()
 
     def __init_subclass__(cls, **kwargs: Any) -> None:
         super().__init_subclass__(**kwargs)
         cls._class_in_ports, cls._class_out_ports = _collect_class_ports(cls)
-        cls._class_out_links = ((),) * len(cls._class_out_ports)
+        cls._class_out_links = _UNCONNECTED * len(cls._class_out_ports)
 
     def __init__(self, name: str) -> None:
         if not isinstance(name, str) or not name:
@@ -136,12 +146,8 @@ class Model:
         if any(port.name.startswith(prefix) for port in existing):
             raise ModelError(f"model {self.name!r} already has {direction.value}put ports named {prefix!r}...")
         first = len(existing)
-        array = (prefix, first)
-        added = []
-        for index in range(first, first + count):
-            port = ArrayPort(direction, value_type, array, index)
-            port.owner = self
-            added.append(port)
+        array = port_array_class(self, direction, value_type, prefix, first)
+        added = [array(index) for index in range(first, first + count)]
         if direction is Direction.IN:
             self._in_ports = existing + tuple(added)
             self._on_in_ports_added(count)
@@ -158,7 +164,7 @@ class Model:
         existing = self._in_ports if direction is Direction.IN else self._out_ports
         if any(port.name == name for port in existing):
             raise ModelError(f"model {self.name!r} already has an {direction.value}put port {name!r}")
-        port = Port(direction, value_type, name)
+        port = NamedPort(direction, value_type, name)
         port.owner = self
         port.index = len(existing)
         if direction is Direction.IN:
@@ -293,7 +299,32 @@ class Coupling(NamedTuple):
 _SMALL_FANOUT = 8
 
 
-def _link_contains(links: tuple[Any, ...], model: Model, port: Port) -> bool:
+class _Relay(list):  # type: ignore[type-arg]
+    """The coupling of a component's output port to the output port ``port`` of its parent ``model``
+    (an EOC), one object shared by every component whose port has that coupling alone. The list is
+    run state: the route that a simulator resolved for it (flat pairs, as in a route table)."""
+
+    __slots__ = ("model", "port")
+
+    def __init__(self, model: Model, port: Port) -> None:
+        super().__init__()
+        self.model = model
+        self.port = port
+
+
+def port_links(table: tuple[Any, ...] | list[Any], index: int) -> tuple[Any, ...] | list[Any]:
+    """The couplings of port ``index`` in a link table (see the module docstring), as a flat
+    sequence ``(dst, dst_port, dst, dst_port, ...)``: a tuple, or the list of a large fan-out."""
+    head = table[2 * index]
+    tail = table[2 * index + 1]
+    if head is not None:
+        return (head, tail)
+    if type(tail) is _Relay:
+        return (tail.model, tail.port)
+    return tail  # type: ignore[no-any-return]
+
+
+def _link_contains(links: tuple[Any, ...] | list[Any], model: Model, port: Port) -> bool:
     index = 0
     while True:
         try:
@@ -313,12 +344,13 @@ class Coupled(Model):
     transitions in that order, and the Classic DEVS semantics pick the first imminent by it.
     """
 
-    __slots__ = ("_components", "_in_links", "__dict__")
+    __slots__ = ("_components", "_in_links", "_relays", "__dict__")
 
     def __init__(self, name: str) -> None:
         super().__init__(name)
         self._components: dict[str, Model] = {}
-        self._in_links: tuple[tuple[Any, ...], ...] = ((),) * len(self._in_ports)
+        self._in_links: tuple[Any, ...] | list[Any] = _UNCONNECTED * len(self._in_ports)
+        self._relays: dict[int, _Relay] = {}  # by output port index
 
     def _on_in_ports_added(self, count: int) -> None:
         self._in_links = _extended(self._in_links, count)
@@ -394,22 +426,34 @@ class Coupled(Model):
         self._add_link(self if from_self else src_model, from_self, sp.index, dst_model, dp, where)
 
     def _add_link(self, owner: Model, eic: bool, index: int, dst: Model, dst_port: Port, where: str) -> None:
-        # Small fan-outs stay compact tuples, checked for duplicates here; past _SMALL_FANOUT
-        # destinations a port's links become a list that grows in place, so that a broadcast to n
-        # models costs O(n), and its duplicates are found when a simulator resolves the routes.
-        links = owner._in_links[index] if eic else owner._out_links[index]  # type: ignore[attr-defined]
+        # One coupling is packed in the table (an EOC as the parent port's shared relay); small
+        # fan-outs are compact tuples, checked for duplicates here; past _SMALL_FANOUT destinations a
+        # port's links become a list that grows in place, so that a broadcast to n models costs O(n),
+        # and its duplicates are found when a simulator resolves the routes.
+        table = owner._in_links if eic else owner._out_links  # type: ignore[attr-defined]
+        links = port_links(table, index)
         if type(links) is list:
             links += (dst, dst_port)
             return
         if _link_contains(links, dst, dst_port):
             raise CouplingError(f"{where}: this coupling already exists")
-        grown: tuple[Any, ...] | list[Any] = (
-            links + (dst, dst_port) if len(links) < 2 * _SMALL_FANOUT else [*links, dst, dst_port]
-        )
-        if eic:
-            self._in_links = _replace(self._in_links, index, grown)
+        if not links:
+            slots: tuple[Any, Any] = (None, self._relay(dst_port)) if dst is self else (dst, dst_port)
+        elif len(links) < 2 * _SMALL_FANOUT:
+            slots = (None, (*links, dst, dst_port))
         else:
-            owner._out_links = _replace(owner._out_links, index, grown)
+            slots = (None, [*links, dst, dst_port])
+        if eic:
+            self._in_links = _replace(self._in_links, index, slots)
+        else:
+            owner._out_links = _replace(owner._out_links, index, slots)
+
+    def _relay(self, port: Port) -> _Relay:
+        """The shared coupling to this model's output ``port``."""
+        relay = self._relays.get(port.index)
+        if relay is None:
+            relay = self._relays[port.index] = _Relay(self, port)
+        return relay
 
     def _member(self, model: Model | str) -> Model:
         if isinstance(model, str):
@@ -436,17 +480,17 @@ class Coupled(Model):
 
     def couplings(self) -> Iterator[Coupling]:
         """Every coupling of this model: EIC, then IC and EOC by source component."""
-        for port, links in zip(self._in_ports, self._in_links):
-            for dst, dst_port in _pairs(links):
+        for port in self._in_ports:
+            for dst, dst_port in _pairs(port_links(self._in_links, port.index)):
                 yield Coupling(CouplingKind.EIC, self, port, dst, dst_port)
         for component in self._components.values():
-            for port, links in zip(component._out_ports, component._out_links):
-                for dst, dst_port in _pairs(links):
+            for port in component._out_ports:
+                for dst, dst_port in _pairs(port_links(component._out_links, port.index)):
                     kind = CouplingKind.EOC if dst is self else CouplingKind.IC
                     yield Coupling(kind, component, port, dst, dst_port)
 
 
-def _pairs(links: tuple[Any, ...]) -> Iterator[tuple[Any, Any]]:
+def _pairs(links: tuple[Any, ...] | list[Any]) -> Iterator[tuple[Any, Any]]:
     iterator = iter(links)
     return zip(iterator, iterator)
 
@@ -454,25 +498,27 @@ def _pairs(links: tuple[Any, ...]) -> Iterator[tuple[Any, Any]]:
 _SMALL_PORT_COUNT = 64
 
 
-def _extended(items: tuple[Any, ...] | list[Any], count: int) -> tuple[Any, ...] | list[Any]:
-    """``items`` with ``count`` unconnected ports more."""
-    if type(items) is list:
-        items.extend([()] * count)
-        return items
-    return items + ((),) * count
+def _extended(table: tuple[Any, ...] | list[Any], count: int) -> tuple[Any, ...] | list[Any]:
+    """The link table ``table`` with ``count`` unconnected ports more."""
+    if type(table) is list:
+        table.extend(_UNCONNECTED * count)
+        return table
+    return table + _UNCONNECTED * count
 
 
-def _replace(items: tuple[Any, ...] | list[Any], index: int, value: Any) -> tuple[Any, ...] | list[Any]:
-    """``items`` with ``items[index] = value``: a new tuple for the few ports of most models (a
-    shared tuple is never changed), in place in a list for a model with a port array."""
-    if type(items) is list:
-        items[index] = value
-        return items
-    if len(items) > _SMALL_PORT_COUNT:
-        changed = list(items)
-        changed[index] = value
+def _replace(table: tuple[Any, ...] | list[Any], index: int, slots: tuple[Any, Any]) -> tuple[Any, ...] | list[Any]:
+    """The link table ``table`` with the two slots of port ``index`` set to ``slots``: a new tuple
+    for the few ports of most models (a shared tuple is never changed), in place in a list for a
+    model with a port array."""
+    k = 2 * index
+    if type(table) is list:
+        table[k : k + 2] = slots
+        return table
+    if len(table) > 2 * _SMALL_PORT_COUNT:
+        changed = list(table)
+        changed[k : k + 2] = slots
         return changed
-    return items[:index] + (value,) + items[index + 1 :]
+    return table[:k] + slots + table[k + 2 :]
 
 
 def iter_atomics(model: Model) -> Iterator[Atomic]:

@@ -23,22 +23,17 @@ class Port:
     Declared in a class body, as ``out = OutPort(float)``, a port is shared by every instance
     of the class, so that a model with many instances (the cells of a grid) pays nothing per
     instance for its ports. ``index`` is the port's position among its model's ports of the same
-    direction; the simulator's routing tables are indexed by it.
+    direction; the simulator's routing tables are indexed by it. Every port has ``name``,
+    ``value_type``, ``direction``, ``index`` and ``owner`` (the class that declared it, or the model
+    instance that added it); a port of a port array (`ArrayPort`) keeps them in its array.
     """
 
-    __slots__ = ("name", "value_type", "direction", "index", "owner")
-
-    def __init__(self, direction: Direction, value_type: Any = None, name: str = "") -> None:
-        self.direction = direction
-        self.value_type = checkable_type(value_type, name)
-        self.name = name
-        self.index = -1
-        # The class that declared the port, or the model instance that added it.
-        self.owner: Any = None
-
-    def __set_name__(self, owner: type, name: str) -> None:
-        if not self.name:
-            self.name = name
+    __slots__ = ()
+    name: str
+    value_type: type | None
+    direction: Direction
+    index: int
+    owner: Any
 
     @property
     def is_input(self) -> bool:
@@ -52,6 +47,24 @@ class Port:
         kind = "InPort" if self.is_input else "OutPort"
         shown = "" if self.value_type is None else type_name(self.value_type)
         return f"{kind}({self.name!r}{', ' + shown if shown else ''})"
+
+
+class NamedPort(Port):
+    """A port with its own name, declared in a class body (`InPort`, `OutPort`) or added to one
+    model instance (`Model.add_in_port`)."""
+
+    __slots__ = ("name", "value_type", "direction", "index", "owner")
+
+    def __init__(self, direction: Direction, value_type: Any = None, name: str = "") -> None:
+        self.direction = direction
+        self.value_type = checkable_type(value_type, name)
+        self.name = name
+        self.index = -1
+        self.owner: Any = None
+
+    def __set_name__(self, owner: type, name: str) -> None:
+        if not self.name:
+            self.name = name
 
 
 def checkable_type(value_type: Any, port_name: str = "") -> type | None:
@@ -79,31 +92,60 @@ def type_name(value_type: type) -> str:
 
 def InPort(value_type: type | None = None, name: str = "") -> Port:  # noqa: N802 - reads as a type
     """Declare an input port in a model's class body: ``in_ = InPort(float, name="in")``."""
-    return Port(Direction.IN, value_type, name)
+    return NamedPort(Direction.IN, value_type, name)
 
 
 def OutPort(value_type: type | None = None, name: str = "") -> Port:  # noqa: N802 - reads as a type
     """Declare an output port in a model's class body: ``out = OutPort(float)``."""
-    return Port(Direction.OUT, value_type, name)
+    return NamedPort(Direction.OUT, value_type, name)
 
 
-class ArrayPort(Port):
-    """A port of a port array: named ``prefix`` + its position in the array, a name made only
-    when asked for. All the ports of an array share one ``(prefix, first index)`` pair, so that an
-    array of a million ports stores no name and no number beyond each port's index."""
+class ArrayPort(int, Port):
+    """A port of a port array (`Model.add_in_ports`, `add_out_ports`): an int, its index, and nothing
+    else. Its name (``prefix`` + its position in the array), direction, value type and owner are
+    its array's, held by the class of the array's ports (one made per array, `port_array_class`),
+    so that an array of a million ports costs a million ints and nothing more. It is a port, not a
+    number: compared and hashed by identity, and always true."""
 
     __slots__ = ()
+    # Set on the class of each array by `port_array_class`.
+    prefix: str
+    first: int
+    direction: Direction
+    value_type: type | None
+    owner: Any
 
-    def __init__(self, direction: Direction, value_type: type | None, array: tuple[str, int], index: int) -> None:
-        super().__init__(direction, value_type)
-        self.name = array
-        self.index = index
+    def __new__(cls, index: int) -> ArrayPort:
+        return super().__new__(cls, index)
 
-    @property  # type: ignore[override]
-    def name(self) -> str:
-        prefix, first = Port.name.__get__(self)  # type: ignore[attr-defined]
-        return f"{prefix}{self.index - first}"
+    @property
+    def index(self) -> int:  # type: ignore[override]
+        return int(self)
 
-    @name.setter
-    def name(self, value: str | tuple[str, int]) -> None:
-        Port.name.__set__(self, value)  # type: ignore[attr-defined]
+    @property
+    def name(self) -> str:  # type: ignore[override]
+        return f"{self.prefix}{int(self) - self.first}"
+
+    __hash__ = object.__hash__
+
+    # Not object's, whose NotImplemented would let int's compare the index with a number.
+    def __eq__(self, other: object) -> bool:
+        return self is other
+
+    def __ne__(self, other: object) -> bool:
+        return self is not other
+
+    __repr__ = Port.__repr__
+    __str__ = Port.__repr__
+    __format__ = object.__format__
+
+    def __bool__(self) -> bool:
+        return True
+
+
+def port_array_class(owner: Any, direction: Direction, value_type: Any, prefix: str, first: int) -> type[ArrayPort]:
+    """The class of the ports of one array of ``owner``: ``prefix``0, ``prefix``1, ... at indices
+    ``first``, ``first`` + 1, ..."""
+    attributes = {"__slots__": (), "owner": owner, "direction": direction, "value_type": checkable_type(value_type, prefix),
+                  "prefix": prefix, "first": first}  # fmt: skip
+    return type("ArrayPort", (ArrayPort,), attributes)

@@ -4,6 +4,13 @@ A route from an atomic output port is a flat tuple ``(dst, dst_port, dst, dst_po
 atomic input ports it reaches through any depth of EOC, IC and EIC; ``OUTSIDE`` as ``dst`` marks an
 output port of the root. Resolving costs one visit per coupling: what a coupled port reaches is
 resolved once and shared.
+
+The simulator keeps an atomic model's routes in a *route table* laid out as its link table (two
+slots per port, ``firedevs.devs._model``): ``dst, dst_port`` for a route to one input port, else
+``None`` and the flat route (``()`` for none). When every coupling of a model already goes to an
+atomic input port, or alone to an output port of its parent (whose relay then holds the route),
+its link table is its route table, shared rather than copied: the cells of a flat grid hold no
+routes of their own.
 """
 
 from __future__ import annotations
@@ -13,12 +20,22 @@ import sys
 from collections.abc import Iterator
 from typing import Any
 
-from firedevs.devs._model import Atomic, Coupled, Model, _pairs
+from firedevs.devs._model import Atomic, Coupled, Model, _pairs, _Relay, port_links
 from firedevs.devs._ports import Port, type_name
 from firedevs.errors import CouplingError
 
 #: The destination "model" of a route that leaves the root model.
 OUTSIDE = object()
+#: Route tables of models with more output ports than this are lists (a port array's model).
+_SMALL_ROUTE_PORTS = 64
+
+
+def route_table_of(routes: tuple[tuple[Any, ...], ...]) -> tuple[Any, ...]:
+    """Routes by port index, laid out as a route table (see the module docstring)."""
+    table: list[Any] = []
+    for route in routes:
+        table += (route[0], route[1]) if len(route) == 2 else (None, route)
+    return tuple(table)
 
 
 def _depth(root: Model) -> int:
@@ -50,8 +67,10 @@ class RouteTable:
         self.root = root
         self._out: dict[tuple[int, int], tuple[Any, ...]] = {}
         self._in: dict[tuple[int, int], tuple[Any, ...]] = {}
-        # Equal routes of different atomics (all cells to one model, say) are stored once.
+        # Equal routes made for different atomics (several destinations each) are stored once.
         self._interned: dict[tuple[Any, ...], tuple[Any, ...]] = {}
+        # The relays given their route while this table made route tables.
+        self._filled: set[int] = set()
 
     def resolving(self) -> contextlib.AbstractContextManager[None]:
         """A context in which routes of a hierarchy of any depth can be resolved."""
@@ -65,35 +84,47 @@ class RouteTable:
         cached = self._out.get(key)
         if cached is not None:
             return cached
-        declared = source._out_links[port.index]
+        declared = port_links(source._out_links, port.index)
         _check_unique(declared, source, port)
-        flat: list[Any] = []
-        for dst, dst_port in _pairs(declared):
-            if dst is source.parent:
-                flat.extend(self.from_output(dst, dst_port))
-            elif isinstance(dst, Atomic):
-                flat += (dst, dst_port)
+        if len(declared) == 2:
+            # One coupling: its destination's route, shared rather than copied.
+            resolved = self._reached(source, declared[0], declared[1])
+        else:
+            flat: list[Any] = []
+            for dst, dst_port in _pairs(declared):
+                flat.extend(self._reached(source, dst, dst_port))
+            # A flat grid's routes are its declared couplings: share them rather than copy.
+            same = len(flat) == len(declared) and all(a is b for a, b in zip(flat, declared))
+            if same:
+                resolved = declared
             else:
-                flat.extend(self.from_input(dst, dst_port))
-        # A flat grid's routes are its declared couplings: share them rather than copy.
-        same = len(flat) == len(declared) and all(a is b for a, b in zip(flat, declared))
-        resolved = declared if same else tuple(flat)
-        if isinstance(source, Atomic):
-            return self._interned.setdefault(resolved, resolved) if type(resolved) is tuple else resolved
-        self._out[key] = resolved
+                resolved = tuple(flat)
+                if isinstance(source, Atomic):
+                    return self._interned.setdefault(resolved, resolved)
+        if not isinstance(source, Atomic):
+            self._out[key] = resolved
         return resolved
+
+    def _reached(self, source: Model, dst: Model, dst_port: Port) -> tuple[Any, ...]:
+        """The route of one coupling of ``source`` to ``dst.dst_port``."""
+        if dst is source.parent:
+            return self.from_output(dst, dst_port)
+        if isinstance(dst, Atomic):
+            return (dst, dst_port)
+        return self.from_input(dst, dst_port)
 
     def from_input(self, model: Model, port: Port) -> tuple[Any, ...]:
         """Atomic input ports reached from ``model``'s input ``port`` (itself, if atomic)."""
         if isinstance(model, Atomic):
             return (model, port)
         assert isinstance(model, Coupled)
-        declared = model._in_links[port.index]
+        declared = port_links(model._in_links, port.index)
         if all(isinstance(dst, Atomic) for dst in declared[::2]):
-            # One level down to atomic models: the declared EIC is the route. Not memoised, so
-            # that a port array of a million such ports costs no table (each is reached once).
+            # One level down to atomic models: the declared EIC is the route, shared (the list of a
+            # broadcast too). Not memoised, so that a port array of a million such ports costs no
+            # table (each is reached once).
             _check_unique(declared, model, port)
-            return declared if type(declared) is tuple else tuple(declared)
+            return declared  # type: ignore[return-value]
         key = (id(model), port.index)
         cached = self._in.get(key)
         if cached is not None:
@@ -106,12 +137,37 @@ class RouteTable:
         self._in[key] = resolved
         return resolved
 
-    def atomic_routes(self, atomic: Atomic) -> tuple[tuple[Any, ...], ...]:
-        """The routes of each output port of ``atomic``, by port index."""
-        routes = tuple(self.from_output(atomic, port) for port in atomic._out_ports)
-        declared = atomic._out_links
-        # Share the declared links when nothing needed resolving (a flat grid), to save memory.
-        return declared if all(a is b for a, b in zip(routes, declared)) else routes
+    def port_routes(self, atomic: Atomic) -> tuple[tuple[Any, ...], ...]:
+        """The route of each output port of ``atomic``, by port index."""
+        return tuple(self.from_output(atomic, port) for port in atomic._out_ports)
+
+    def route_table(self, atomic: Atomic) -> tuple[Any, ...] | list[Any]:
+        """The route table of ``atomic`` (see the module docstring): its link table itself when every
+        coupling goes to an atomic input port, or alone to an output port of its parent, whose relay
+        is then given its route."""
+        if atomic is self.root:
+            return route_table_of(self.port_routes(atomic))  # its parent's relays are not its routes
+        links = atomic._out_links
+        table: list[Any] | None = None
+        for port in atomic._out_ports:
+            k = 2 * port.index
+            head, tail = links[k], links[k + 1]
+            if type(tail) is _Relay:
+                if id(tail) not in self._filled:
+                    tail[:] = self.from_output(tail.model, tail.port)
+                    self._filled.add(id(tail))
+                continue
+            if head is not None and isinstance(head, Atomic):
+                continue  # one coupling to an atomic input port: the route is the link
+            route = self.from_output(atomic, port)
+            if route is tail:
+                continue  # several couplings, all to atomic input ports
+            if table is None:
+                table = list(links)
+            table[k : k + 2] = (route[0], route[1]) if len(route) == 2 else (None, route)
+        if table is None:
+            return links
+        return tuple(table) if len(table) <= 2 * _SMALL_ROUTE_PORTS else table
 
     def root_input_routes(self) -> tuple[tuple[Any, ...], ...]:
         """The routes of each input port of the root, by port index."""
@@ -135,7 +191,7 @@ class RouteTable:
             if leaving and model is self.root:
                 yield _narrowest(way), _show(way)
                 continue
-            links = model._out_links[at.index] if leaving else model._in_links[at.index]  # type: ignore[attr-defined]
+            links = port_links(model._out_links if leaving else model._in_links, at.index)  # type: ignore[attr-defined]
             for dst, dst_port in _pairs(links):
                 step = way + ((dst, dst_port),)
                 if leaving and dst is model.parent:
@@ -164,11 +220,15 @@ def _check_unique(links: tuple[Any, ...] | list[Any], model: Model, port: Port) 
     """Large fan-outs are not checked for duplicates as they are coupled (see Coupled.connect)."""
     if type(links) is not list:
         return
-    seen: set[tuple[int, int]] = set()
+    # The receivers seen, by port: sets of the models themselves (hashed by identity), so that the
+    # check of a broadcast to a million cells makes no object per coupling.
+    seen: dict[Port, set[Model]] = {}
     for dst, dst_port in _pairs(links):
-        key = (id(dst), id(dst_port))
-        if key in seen:
+        models = seen.get(dst_port)
+        if models is None:
+            models = seen[dst_port] = set()
+        elif dst in models:
             raise CouplingError(
                 f"{model.path}.{port.name} -> {dst.name}.{dst_port.name}: this coupling already exists"
             )
-        seen.add(key)
+        models.add(dst)

@@ -22,7 +22,7 @@ from typing import Any, NamedTuple
 
 from firedevs.devs._model import INFINITY, Atomic, Model, claim, iter_models
 from firedevs.devs._ports import Port, type_name
-from firedevs.devs._routing import OUTSIDE, RouteTable
+from firedevs.devs._routing import OUTSIDE, RouteTable, route_table_of
 from firedevs.errors import ModelError, SimulationError
 
 
@@ -114,16 +114,24 @@ class _Bag(list):  # type: ignore[type-arg]
     __slots__ = ()
 
 
+class _SharedInputs(dict):  # type: ignore[type-arg]
+    """The inputs (port -> bag) of several receivers of one fan-out, made once for all of them: never
+    changed once made (a receiver that gets more inputs is given a new one, made once for all the
+    receivers in the same case), so that a broadcast to n models makes no mapping per receiver."""
+
+    __slots__ = ()
+
+
 class _RootInputs:
     """The values injected at one time, sent into the root's input ports as if by a component:
     the step gathers them with the same code as the outputs of the imminent models."""
 
     __slots__ = ("state", "_out_ports", "_routes", "path")
 
-    def __init__(self, root: Model, routes: tuple[tuple[Any, ...], ...]) -> None:
+    def __init__(self, root: Model, routes: tuple[Any, ...]) -> None:
         self.state: dict[Port, list[Any]] = {}
         self._out_ports = root._in_ports
-        self._routes = routes
+        self._routes = routes  # a route table, as an atomic model's
         self.path = root.name
 
     def output(self, bags: dict[Port, list[Any]]) -> dict[Port, list[Any]]:
@@ -208,8 +216,8 @@ class Simulator:
         routes = RouteTable(model)
         with routes.resolving():
             for atomic in self._atomics:
-                atomic._routes = routes.atomic_routes(atomic)
-            self._root_inputs = _RootInputs(model, routes.root_input_routes())
+                atomic._routes = routes.route_table(atomic)
+            self._root_inputs = _RootInputs(model, route_table_of(routes.root_input_routes()))
         #: With check_types: for each (sender, output port index), the types its values must have.
         self._value_types: dict[tuple[int, int], tuple[tuple[type, str], ...]] = {}
         if check_types:
@@ -445,7 +453,9 @@ class Simulator:
         Half of every simulation's time is spent here, so it is written for speed: no call per
         value. A bag is the sender's tuple, or a copy of its list, shared by its receivers and
         never changed; a second sender to the same port makes a ``_Bag`` that later senders
-        extend, so that n senders into one port cost O(n).
+        extend, so that n senders into one port cost O(n). The receivers of a fan-out share their
+        inputs mapping (``_SharedInputs``) while they receive alike: a broadcast to a million
+        cells makes a few mappings, not a million.
         """
         tracer = self.tracer
         check_types = self.check_types
@@ -476,21 +486,46 @@ class Simulator:
                     self._check_values(model, port, values)
                 if tracer is not None:
                     self._trace_output(t, model, port, values)
-                dests = routes[index]
-                # The destinations are pairs (model, port) in a flat tuple; most routes have one.
-                n = len(dests)
-                if n == 2:
-                    dst, dst_port = dests
-                elif n:
+                # The route table: one destination (model, port) in the port's two slots (most
+                # routes), or None and the destinations in a flat sequence of pairs.
+                k = index + index
+                dst = routes[k]
+                if dst is None:
+                    dests = routes[k + 1]
+                    n = len(dests)
+                    if not n:
+                        continue
                     dst = dests[0]
                     dst_port = dests[1]
                 else:
-                    continue
+                    dst_port = routes[k + 1]
+                    n = 2
                 i = 2
+                # In a fan-out: the inputs made for the receivers that had none (by port), and
+                # the shared inputs last extended with this bag, with the extension.
+                fresh_port = extended = None
                 while True:
                     box = inbox.get(dst)
                     if box is None:
-                        inbox[dst] = {dst_port: values}
+                        if n == 2:
+                            inbox[dst] = {dst_port: values}
+                        else:
+                            if dst_port is not fresh_port:
+                                fresh_port = dst_port
+                                fresh = _SharedInputs(((dst_port, values),))
+                            inbox[dst] = fresh
+                    elif type(box) is _SharedInputs:
+                        if box is not extended or dst_port is not extended_port:
+                            extended, extended_port = box, dst_port
+                            extension = _SharedInputs(box)
+                            bag = box.get(dst_port)
+                            if bag is None:
+                                extension[dst_port] = values
+                            else:
+                                merged = _Bag(bag)
+                                merged += values
+                                extension[dst_port] = merged
+                        inbox[dst] = extension
                     else:
                         bag = box.get(dst_port)
                         if bag is None:

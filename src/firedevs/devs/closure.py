@@ -141,7 +141,7 @@ class ClosedModel(Atomic):
 
         table = RouteTable(coupled)
         with table.resolving():
-            self._routes_of = tuple(tuple(indexed(r) for r in table.atomic_routes(c)) for c in components)
+            self._routes_of = tuple(tuple(indexed(r) for r in table.port_routes(c)) for c in components)
             self._input_routes = tuple(indexed(r) for r in table.root_input_routes())
         self._is_closed = tuple(isinstance(c, ClosedModel) for c in components)
         self._cache: tuple[Any, ...] | None = None
