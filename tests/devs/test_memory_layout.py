@@ -7,7 +7,8 @@ memory is shared where the layout says it is.
 Wrong implementations these tests catch (each tried by patching the kernel by hand and reverting):
 - a relay filled for a model simulated as the root (its parent's EOC is no route out of it):
   ``test_a_component_simulated_alone_sends_out_of_the_root`` gets its output delivered nowhere;
-- shared inputs changed in place when one receiver gets more (``extension = box`` in place of a copy):
+- shared inputs changed in place when one receiver gets more (``extension = box`` in place of a copy in
+  ``_extended_inputs``):
   ``test_receivers_of_a_broadcast_share_their_inputs_until_one_gets_more`` sees the second bag at every
   receiver;
 - an array port equal to its index (int's ``__eq__``): ``test_array_ports_are_ports_not_numbers`` fails.

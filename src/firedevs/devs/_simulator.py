@@ -115,11 +115,66 @@ class _Bag(list):  # type: ignore[type-arg]
 
 
 class _SharedInputs(dict):  # type: ignore[type-arg]
-    """The inputs (port -> bag) of several receivers of one fan-out, made once for all of them: never
-    changed once made (a receiver that gets more inputs is given a new one, made once for all the
-    receivers in the same case), so that a broadcast to n models makes no mapping per receiver."""
+    """The inputs (port -> bag) of several receivers of one large fan-out, made once for all of them:
+    never changed once made (a receiver that gets more inputs is given a new one, made once for all
+    the receivers in the same case), so that a broadcast to n models makes no mapping per receiver."""
 
     __slots__ = ()
+
+
+#: Routes to more destinations than this (flat pairs: twice as many slots) share their receivers' inputs.
+_SHARING_FANOUT = 16
+
+
+def _extended_inputs(box: _SharedInputs, port: Port, values: Any) -> _SharedInputs:
+    """Shared inputs ``box`` with ``values`` added to the bag of ``port``, as new shared inputs."""
+    extension = _SharedInputs(box)
+    bag = box.get(port)
+    if bag is None:
+        extension[port] = values
+    else:
+        merged = _Bag(bag)
+        merged += values
+        extension[port] = merged
+    return extension
+
+
+def _deliver_fanout(dests: Any, values: Any, inbox: dict[Any, Any]) -> int:
+    """Deliver ``values`` to every (model, port) of the flat route ``dests`` (a large fan-out) into
+    ``inbox``, as ``Simulator._collect`` does, the receivers that had no inputs yet sharing one
+    mapping per port and those that had the same shared inputs sharing their extension. Returns
+    the number of receivers inside the root (``OUTSIDE`` is not one)."""
+    fresh: dict[Port, _SharedInputs] = {}
+    extended: dict[tuple[int, Port], _SharedInputs] = {}
+    receivers = 0
+    for i in range(0, len(dests), 2):
+        dst = dests[i]
+        dst_port = dests[i + 1]
+        box = inbox.get(dst)
+        if box is None:
+            shared = fresh.get(dst_port)
+            if shared is None:
+                shared = fresh[dst_port] = _SharedInputs(((dst_port, values),))
+            inbox[dst] = shared
+        elif type(box) is _SharedInputs:
+            key = (id(box), dst_port)
+            shared = extended.get(key)
+            if shared is None:
+                shared = extended[key] = _extended_inputs(box, dst_port, values)
+            inbox[dst] = shared
+        else:
+            bag = box.get(dst_port)
+            if bag is None:
+                box[dst_port] = values
+            elif type(bag) is _Bag:
+                bag += values
+            else:
+                merged = _Bag(bag)
+                merged += values
+                box[dst_port] = merged
+        if dst is not OUTSIDE:
+            receivers += 1
+    return receivers
 
 
 class _RootInputs:
@@ -453,9 +508,9 @@ class Simulator:
         Half of every simulation's time is spent here, so it is written for speed: no call per
         value. A bag is the sender's tuple, or a copy of its list, shared by its receivers and
         never changed; a second sender to the same port makes a ``_Bag`` that later senders
-        extend, so that n senders into one port cost O(n). The receivers of a fan-out share their
-        inputs mapping (``_SharedInputs``) while they receive alike: a broadcast to a million
-        cells makes a few mappings, not a million.
+        extend, so that n senders into one port cost O(n). The receivers of a large fan-out
+        (``_deliver_fanout``) share their inputs mapping while they receive alike: a broadcast to
+        a million cells makes a few mappings, not a million.
         """
         tracer = self.tracer
         check_types = self.check_types
@@ -493,6 +548,9 @@ class Simulator:
                 if dst is None:
                     dests = routes[k + 1]
                     n = len(dests)
+                    if n > _SHARING_FANOUT:
+                        messages += count * _deliver_fanout(dests, values, inbox)
+                        continue
                     if not n:
                         continue
                     dst = dests[0]
@@ -501,31 +559,12 @@ class Simulator:
                     dst_port = routes[k + 1]
                     n = 2
                 i = 2
-                # In a fan-out: the inputs made for the receivers that had none (by port), and
-                # the shared inputs last extended with this bag, with the extension.
-                fresh_port = extended = None
                 while True:
                     box = inbox.get(dst)
                     if box is None:
-                        if n == 2:
-                            inbox[dst] = {dst_port: values}
-                        else:
-                            if dst_port is not fresh_port:
-                                fresh_port = dst_port
-                                fresh = _SharedInputs(((dst_port, values),))
-                            inbox[dst] = fresh
+                        inbox[dst] = {dst_port: values}
                     elif type(box) is _SharedInputs:
-                        if box is not extended or dst_port is not extended_port:
-                            extended, extended_port = box, dst_port
-                            extension = _SharedInputs(box)
-                            bag = box.get(dst_port)
-                            if bag is None:
-                                extension[dst_port] = values
-                            else:
-                                merged = _Bag(bag)
-                                merged += values
-                                extension[dst_port] = merged
-                        inbox[dst] = extension
+                        inbox[dst] = _extended_inputs(box, dst_port, values)
                     else:
                         bag = box.get(dst_port)
                         if bag is None:
