@@ -25,8 +25,8 @@ from firedevs.devs import CouplingKind
 from firedevs.fire import Neighbourhood, neighbour_bearings_deg
 from firedevs.forest.cell import (
     CELL_CLASSES,
-    Burning,
     COMPASS_PORT_NAMES,
+    Burning,
     ForestCell,
     ForestCellSpace,
     KnightForestCell,

@@ -20,9 +20,10 @@ A move is coupled only when it is open (`spread.open_move_masks`): it lands insi
 crosses no nonflammable cell (the move-path rule, the same in both forms). A closed move is a move to
 outside the grid: no coupling, no message, and it counts as sent.
 
-Per-cell memory is kept low: ports are declared once per class, states of unburned and
-nonflammable cells are shared objects, and the Rothermel answers travel on port arrays whose
-ports store no name.
+Per-cell memory is kept low (816 bytes per cell at 600 x 600, docs/performance.md): ports are declared
+once per class, states of unburned and nonflammable cells are shared objects, the masks of open moves
+shared ints, and the Rothermel answers travel on port arrays whose ports are ints; the kernel packs each
+cell's couplings in one table that is also its route table (docs/kernel.md, "Memory").
 """
 
 from __future__ import annotations
@@ -152,6 +153,10 @@ class CellContext:
 
     distances: tuple[float, ...]  # centre-to-centre distance (m) of each move, in the order of the moves
     unburned: dict[int, Unburned]  # the shared Unburned state per weather change index
+    # The cells' class's move_in_ports and move_out_ports, read here in the cells' transitions (an
+    # attribute of the context is found faster than one of the class through an instance).
+    in_ports: tuple[Port, ...]
+    out_ports: tuple[Port, ...]
 
 
 class ForestCell(Atomic):
@@ -196,8 +201,9 @@ class ForestCell(Atomic):
         if s.step is Step.REQUEST:
             return {ForestCell.out_par: (SpreadRequest(self.index, self.site, s.weather),)}
         out = {}
+        ports = self.context.out_ports
         for i in self._due(s):
-            out[self.move_out_ports[i]] = (message_time(s.t_ref, s.distances[i], s.rates[i]),)
+            out[ports[i]] = (message_time(s.t_ref, s.distances[i], s.rates[i]),)
         return out
 
     def delta_int(self, s: Any) -> Any:
@@ -257,7 +263,7 @@ class ForestCell(Atomic):
         return s  # ignition messages to a burning cell change nothing
 
     def _input_time(self, x: Inputs, otherwise: float) -> float:
-        for port in self.move_in_ports:
+        for port in self.context.in_ports:
             times = x.get(port)
             if times:
                 return times[0]
@@ -269,7 +275,7 @@ class ForestCell(Atomic):
 
     def _ignition_time(self, x: Inputs) -> float | None:
         earliest = math.inf
-        for port in self.move_in_ports:
+        for port in self.context.in_ports:
             times = x.get(port)
             if times:
                 earliest = min(earliest, min(times))
@@ -333,7 +339,8 @@ class ForestCellSpace(Coupled):
         requests = self.add_out_port("requests", SpreadRequest)
         self.answer_ports = self.add_in_ports("answer", rows * cols, SpreadAnswer)
         cell_class = CELL_CLASSES[rates.neighbourhood]
-        context = CellContext(tuple(float(d) for d in rates.distances_m), {})
+        context = CellContext(tuple(float(d) for d in rates.distances_m), {}, cell_class.move_in_ports,
+                              cell_class.move_out_ports)  # fmt: skip
         sites = [
             SiteClass(k, int(rates.fuel_code[k]), float(rates.slope_deg[k]), float(rates.aspect_deg[k]))
             for k in range(rates.class_count)
