@@ -105,7 +105,7 @@ class ArrayPort(int, Port):
     else. Its name (``prefix`` + its position in the array), direction, value type and owner are
     its array's, held by the class of the array's ports (one made per array, `port_array_class`),
     so that an array of a million ports costs a million ints and nothing more. It is a port, not a
-    number: compared and hashed by identity, and always true."""
+    number: compared by identity (hashed by its index), and always true."""
 
     __slots__ = ()
     # Set on the class of each array by `port_array_class`.
@@ -118,17 +118,18 @@ class ArrayPort(int, Port):
     def __new__(cls, index: int) -> ArrayPort:
         return super().__new__(cls, index)
 
-    @property
-    def index(self) -> int:  # type: ignore[override]
-        return int(self)
+    # Read by the simulator for every value sent: a property of int's own method, not a Python one.
+    index = property(int.__index__)  # type: ignore[assignment]
 
     @property
     def name(self) -> str:  # type: ignore[override]
         return f"{self.prefix}{int(self) - self.first}"
 
-    __hash__ = object.__hash__
+    # int's hash (the index): equal for an equal port, and int's own C function, fast in the dicts
+    # of outputs. Equality is identity:
+    __hash__ = int.__hash__
 
-    # Not object's, whose NotImplemented would let int's compare the index with a number.
+    # not object's, whose NotImplemented would let int's compare the index with a number.
     def __eq__(self, other: object) -> bool:
         return self is other
 

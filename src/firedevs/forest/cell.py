@@ -107,7 +107,7 @@ class Burning:
     change); ``clock`` is the time of the cell's last transition, which every message it receives
     carries, so that its messages leave at exactly ``t_ref + distance / rate``."""
 
-    __slots__ = ("arrival_s", "weather", "t_ref", "rates", "distances", "pending", "clock", "step", "next_key")
+    __slots__ = ("arrival_s", "weather", "t_ref", "rates", "distances", "moves", "pending", "clock", "step", "next_key")
 
     def __init__(self, arrival_s: float, weather: WeatherChange | None, distances: list[float], pending: int) -> None:
         self.arrival_s = arrival_s
@@ -115,6 +115,7 @@ class Burning:
         self.t_ref = arrival_s
         self.rates: tuple[float, ...] = (0.0,) * len(distances)
         self.distances = distances
+        self.moves = range(len(distances))  # the move indices, iterated by every transition
         self.pending = pending
         self.clock = arrival_s
         self.step = Step.REQUEST
@@ -126,7 +127,7 @@ class Burning:
 
     def update_next_key(self) -> None:
         best = INFINITY
-        for i in range(len(self.distances)):
+        for i in self.moves:
             if self.pending >> i & 1:
                 key = self.distances[i] / self.rates[i] if self.rates[i] > 0.0 else INFINITY
                 if key < best:
@@ -222,7 +223,7 @@ class ForestCell(Atomic):
     def _due(s: Burning) -> list[int]:
         key = s.next_key
         due = []
-        for i in range(len(s.distances)):
+        for i in s.moves:
             if s.pending >> i & 1 and s.rates[i] > 0.0 and s.distances[i] / s.rates[i] == key:
                 due.append(i)
         return due
@@ -246,7 +247,7 @@ class ForestCell(Atomic):
         if changes:
             change = changes[-1]
             if s.step is Step.SPREAD:
-                for i in range(len(s.distances)):
+                for i in s.moves:
                     if s.pending >> i & 1:
                         s.distances[i] = remaining_distance(s.distances[i], s.rates[i], s.t_ref, change.time_s)
             s.t_ref = change.time_s
