@@ -22,7 +22,7 @@ from typing import Any, NamedTuple
 
 from firedevs.devs._model import INFINITY, Atomic, Model, claim, iter_models
 from firedevs.devs._ports import Port, type_name
-from firedevs.devs._routing import OUTSIDE, RouteTable
+from firedevs.devs._routing import OUTSIDE, RouteTable, route_table_of
 from firedevs.errors import ModelError, SimulationError
 
 
@@ -114,16 +114,79 @@ class _Bag(list):  # type: ignore[type-arg]
     __slots__ = ()
 
 
+class _SharedInputs(dict):  # type: ignore[type-arg]
+    """The inputs (port -> bag) of several receivers of one large fan-out, made once for all of them:
+    never changed once made (a receiver that gets more inputs is given a new one, made once for all
+    the receivers in the same case), so that a broadcast to n models makes no mapping per receiver."""
+
+    __slots__ = ()
+
+
+#: Routes to more destinations than this (flat pairs: twice as many slots) share their receivers' inputs.
+_SHARING_FANOUT = 16
+
+
+def _extended_inputs(box: _SharedInputs, port: Port, values: Any) -> _SharedInputs:
+    """Shared inputs ``box`` with ``values`` added to the bag of ``port``, as new shared inputs."""
+    extension = _SharedInputs(box)
+    bag = box.get(port)
+    if bag is None:
+        extension[port] = values
+    else:
+        merged = _Bag(bag)
+        merged += values
+        extension[port] = merged
+    return extension
+
+
+def _deliver_fanout(dests: Any, values: Any, inbox: dict[Any, Any]) -> int:
+    """Deliver ``values`` to every (model, port) of the flat route ``dests`` (a large fan-out) into
+    ``inbox``, as ``Simulator._collect`` does, the receivers that had no inputs yet sharing one
+    mapping per port and those that had the same shared inputs sharing their extension. Returns
+    the number of receivers inside the root (``OUTSIDE`` is not one)."""
+    fresh: dict[Port, _SharedInputs] = {}
+    extended: dict[tuple[int, Port], _SharedInputs] = {}
+    receivers = 0
+    for i in range(0, len(dests), 2):
+        dst = dests[i]
+        dst_port = dests[i + 1]
+        box = inbox.get(dst)
+        if box is None:
+            shared = fresh.get(dst_port)
+            if shared is None:
+                shared = fresh[dst_port] = _SharedInputs(((dst_port, values),))
+            inbox[dst] = shared
+        elif type(box) is _SharedInputs:
+            key = (id(box), dst_port)
+            shared = extended.get(key)
+            if shared is None:
+                shared = extended[key] = _extended_inputs(box, dst_port, values)
+            inbox[dst] = shared
+        else:
+            bag = box.get(dst_port)
+            if bag is None:
+                box[dst_port] = values
+            elif type(bag) is _Bag:
+                bag += values
+            else:
+                merged = _Bag(bag)
+                merged += values
+                box[dst_port] = merged
+        if dst is not OUTSIDE:
+            receivers += 1
+    return receivers
+
+
 class _RootInputs:
     """The values injected at one time, sent into the root's input ports as if by a component:
     the step gathers them with the same code as the outputs of the imminent models."""
 
     __slots__ = ("state", "_out_ports", "_routes", "path")
 
-    def __init__(self, root: Model, routes: tuple[tuple[Any, ...], ...]) -> None:
+    def __init__(self, root: Model, routes: tuple[Any, ...]) -> None:
         self.state: dict[Port, list[Any]] = {}
         self._out_ports = root._in_ports
-        self._routes = routes
+        self._routes = routes  # a route table, as an atomic model's
         self.path = root.name
 
     def output(self, bags: dict[Port, list[Any]]) -> dict[Port, list[Any]]:
@@ -208,8 +271,8 @@ class Simulator:
         routes = RouteTable(model)
         with routes.resolving():
             for atomic in self._atomics:
-                atomic._routes = routes.atomic_routes(atomic)
-            self._root_inputs = _RootInputs(model, routes.root_input_routes())
+                atomic._routes = routes.route_table(atomic)
+            self._root_inputs = _RootInputs(model, route_table_of(routes.root_input_routes()))
         #: With check_types: for each (sender, output port index), the types its values must have.
         self._value_types: dict[tuple[int, int], tuple[tuple[type, str], ...]] = {}
         if check_types:
@@ -445,7 +508,9 @@ class Simulator:
         Half of every simulation's time is spent here, so it is written for speed: no call per
         value. A bag is the sender's tuple, or a copy of its list, shared by its receivers and
         never changed; a second sender to the same port makes a ``_Bag`` that later senders
-        extend, so that n senders into one port cost O(n).
+        extend, so that n senders into one port cost O(n). The receivers of a large fan-out
+        (``_deliver_fanout``) share their inputs mapping while they receive alike: a broadcast to
+        a million cells makes a few mappings, not a million.
         """
         tracer = self.tracer
         check_types = self.check_types
@@ -476,21 +541,30 @@ class Simulator:
                     self._check_values(model, port, values)
                 if tracer is not None:
                     self._trace_output(t, model, port, values)
-                dests = routes[index]
-                # The destinations are pairs (model, port) in a flat tuple; most routes have one.
-                n = len(dests)
-                if n == 2:
-                    dst, dst_port = dests
-                elif n:
+                # The route table: one destination (model, port) in the port's two slots (most
+                # routes), or None and the destinations in a flat sequence of pairs.
+                k = index + index
+                dst = routes[k]
+                if dst is None:
+                    dests = routes[k + 1]
+                    n = len(dests)
+                    if n > _SHARING_FANOUT:
+                        messages += count * _deliver_fanout(dests, values, inbox)
+                        continue
+                    if not n:
+                        continue
                     dst = dests[0]
                     dst_port = dests[1]
                 else:
-                    continue
+                    dst_port = routes[k + 1]
+                    n = 2
                 i = 2
                 while True:
                     box = inbox.get(dst)
                     if box is None:
                         inbox[dst] = {dst_port: values}
+                    elif type(box) is _SharedInputs:
+                        inbox[dst] = _extended_inputs(box, dst_port, values)
                     else:
                         bag = box.get(dst_port)
                         if bag is None:
