@@ -20,9 +20,10 @@ A move is coupled only when it is open (`spread.open_move_masks`): it lands insi
 crosses no nonflammable cell (the move-path rule, the same in both forms). A closed move is a move to
 outside the grid: no coupling, no message, and it counts as sent.
 
-Per-cell memory is kept low: ports are declared once per class, states of unburned and
-nonflammable cells are shared objects, and the Rothermel answers travel on port arrays whose
-ports store no name.
+Per-cell memory is kept low (816 bytes per cell at 600 x 600, docs/performance.md): ports are declared
+once per class, states of unburned and nonflammable cells are shared objects, the masks of open moves
+shared ints, and the Rothermel answers travel on port arrays whose ports are ints; the kernel packs each
+cell's couplings in one table that is also its route table (docs/kernel.md, "Memory").
 """
 
 from __future__ import annotations
@@ -106,7 +107,7 @@ class Burning:
     change); ``clock`` is the time of the cell's last transition, which every message it receives
     carries, so that its messages leave at exactly ``t_ref + distance / rate``."""
 
-    __slots__ = ("arrival_s", "weather", "t_ref", "rates", "distances", "pending", "clock", "step", "next_key")
+    __slots__ = ("arrival_s", "weather", "t_ref", "rates", "distances", "moves", "pending", "clock", "step", "next_key")
 
     def __init__(self, arrival_s: float, weather: WeatherChange | None, distances: list[float], pending: int) -> None:
         self.arrival_s = arrival_s
@@ -114,6 +115,7 @@ class Burning:
         self.t_ref = arrival_s
         self.rates: tuple[float, ...] = (0.0,) * len(distances)
         self.distances = distances
+        self.moves = range(len(distances))  # the move indices, iterated by every transition
         self.pending = pending
         self.clock = arrival_s
         self.step = Step.REQUEST
@@ -125,7 +127,7 @@ class Burning:
 
     def update_next_key(self) -> None:
         best = INFINITY
-        for i in range(len(self.distances)):
+        for i in self.moves:
             if self.pending >> i & 1:
                 key = self.distances[i] / self.rates[i] if self.rates[i] > 0.0 else INFINITY
                 if key < best:
@@ -152,6 +154,10 @@ class CellContext:
 
     distances: tuple[float, ...]  # centre-to-centre distance (m) of each move, in the order of the moves
     unburned: dict[int, Unburned]  # the shared Unburned state per weather change index
+    # The cells' class's move_in_ports and move_out_ports, read here in the cells' transitions (an
+    # attribute of the context is found faster than one of the class through an instance).
+    in_ports: tuple[Port, ...]
+    out_ports: tuple[Port, ...]
 
 
 class ForestCell(Atomic):
@@ -196,8 +202,9 @@ class ForestCell(Atomic):
         if s.step is Step.REQUEST:
             return {ForestCell.out_par: (SpreadRequest(self.index, self.site, s.weather),)}
         out = {}
+        ports = self.context.out_ports
         for i in self._due(s):
-            out[self.move_out_ports[i]] = (message_time(s.t_ref, s.distances[i], s.rates[i]),)
+            out[ports[i]] = (message_time(s.t_ref, s.distances[i], s.rates[i]),)
         return out
 
     def delta_int(self, s: Any) -> Any:
@@ -216,7 +223,7 @@ class ForestCell(Atomic):
     def _due(s: Burning) -> list[int]:
         key = s.next_key
         due = []
-        for i in range(len(s.distances)):
+        for i in s.moves:
             if s.pending >> i & 1 and s.rates[i] > 0.0 and s.distances[i] / s.rates[i] == key:
                 due.append(i)
         return due
@@ -240,7 +247,7 @@ class ForestCell(Atomic):
         if changes:
             change = changes[-1]
             if s.step is Step.SPREAD:
-                for i in range(len(s.distances)):
+                for i in s.moves:
                     if s.pending >> i & 1:
                         s.distances[i] = remaining_distance(s.distances[i], s.rates[i], s.t_ref, change.time_s)
             s.t_ref = change.time_s
@@ -257,7 +264,7 @@ class ForestCell(Atomic):
         return s  # ignition messages to a burning cell change nothing
 
     def _input_time(self, x: Inputs, otherwise: float) -> float:
-        for port in self.move_in_ports:
+        for port in self.context.in_ports:
             times = x.get(port)
             if times:
                 return times[0]
@@ -269,7 +276,7 @@ class ForestCell(Atomic):
 
     def _ignition_time(self, x: Inputs) -> float | None:
         earliest = math.inf
-        for port in self.move_in_ports:
+        for port in self.context.in_ports:
             times = x.get(port)
             if times:
                 earliest = min(earliest, min(times))
@@ -333,7 +340,8 @@ class ForestCellSpace(Coupled):
         requests = self.add_out_port("requests", SpreadRequest)
         self.answer_ports = self.add_in_ports("answer", rows * cols, SpreadAnswer)
         cell_class = CELL_CLASSES[rates.neighbourhood]
-        context = CellContext(tuple(float(d) for d in rates.distances_m), {})
+        context = CellContext(tuple(float(d) for d in rates.distances_m), {}, cell_class.move_in_ports,
+                              cell_class.move_out_ports)  # fmt: skip
         sites = [
             SiteClass(k, int(rates.fuel_code[k]), float(rates.slope_deg[k]), float(rates.aspect_deg[k]))
             for k in range(rates.class_count)
