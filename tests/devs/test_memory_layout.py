@@ -11,18 +11,22 @@ Wrong implementations these tests catch (each tried by patching the kernel by ha
   ``_extended_inputs``):
   ``test_receivers_of_a_broadcast_share_their_inputs_until_one_gets_more`` sees the second bag at every
   receiver;
-- an array port equal to its index (int's ``__eq__``): ``test_array_ports_are_ports_not_numbers`` fails.
+- an array port equal to its index (int's ``__eq__``): ``test_array_ports_are_ports_not_numbers`` fails;
+- the four defects a review found in 6e9cc13 (each test below names its own): extended inputs cached by the
+  id of a mapping not kept alive, array ports hashed by their index, shared inputs a model could change,
+  and (a mutation the review tried) relays filled only when empty.
 """
 
 from __future__ import annotations
 
+import random
 from typing import Any
 
 import pytest
 
-from firedevs.devs import INFINITY, Atomic, Coupled, CouplingKind, InPort, Inputs, Simulator
+from firedevs.devs import INFINITY, Atomic, Coupled, CouplingKind, InPort, Inputs, OutPort, Simulator
 from firedevs.devs._routing import OUTSIDE
-from firedevs.errors import CouplingError
+from firedevs.errors import CouplingError, FiredevsError, ModelError, SimulationError
 from tests.devs.models import Generator, Recorder
 
 
@@ -145,3 +149,127 @@ def test_array_ports_are_ports_not_numbers() -> None:
     assert answers[2].owner is model and answers[2].is_input and answers[2].value_type is int
     assert repr(answers[2]) == f"{answers[2]}" == "InPort('answer2', int)"
     assert model.in_port("other1") is others[1] and model.owns(others[1])
+
+
+class Source(Atomic):
+    """Sends its value once, at t = 1."""
+
+    __slots__ = ("value",)
+    out = OutPort(int)
+
+    def __init__(self, name: str, value: int) -> None:
+        super().__init__(name, 1.0)
+        self.value = value
+
+    def ta(self, s: float) -> float:
+        return s
+
+    def delta_int(self, s: float) -> float:
+        return INFINITY
+
+    def output(self, s: float) -> dict:
+        return {Source.out: (self.value,)}
+
+
+class Sink(Listener):
+    __slots__ = ()
+    c = InPort(int)
+
+
+def _broadcast_inputs(couplings: list[tuple[int, int, str]], senders: int, receivers: int) -> list[dict[str, list[int]]]:
+    """What each receiver got when sender k (value k) sends once along ``couplings`` (sender, receiver, port)."""
+    top = Coupled("top")
+    sources = [Source(f"s{k}", k) for k in range(senders)]
+    sinks = [Sink(f"r{k}") for k in range(receivers)]
+    top.add_components(*sources, *sinks)
+    for sender, receiver, port in couplings:
+        top.connect(sources[sender], Source.out, sinks[receiver], getattr(Sink, port))
+    Simulator(top).run()
+    return [sink.seen[0][1] if sink.seen else {} for sink in sinks]
+
+
+def test_a_receiver_reached_twice_by_a_broadcast_gets_its_own_couplings_only() -> None:
+    """Sender 1 to ten receivers' ``a``; sender 2 to their ``b`` and to the last receiver's ``c`` and ``b``. The
+    last one must get {c: [2], b: [2]}. Catches a cache of extended inputs keyed by the id of a mapping it does
+    not keep alive: once the ten have moved on, a freed mapping's id was reused, and the last receiver got
+    {a: [1], b: [2]} (review of 6e9cc13, fixed since)."""
+    couplings = [(0, k, "a") for k in range(10)] + [(1, k, "b") for k in range(10)] + [(1, 10, "c"), (1, 10, "b")]
+    got = _broadcast_inputs(couplings, 2, 11)
+    assert got[:10] == [{"a": [0], "b": [1]}] * 10
+    assert got[10] == {"c": [1], "b": [1]}
+
+
+@pytest.mark.parametrize("seed", range(12))
+def test_broadcast_inputs_are_what_the_couplings_say(seed: int) -> None:
+    """Random senders, receivers and couplings (fan-outs from 1 to 30, so both the shared and the plain
+    delivery run): each receiver gets, per port, the values of the senders coupled to it, as computed here
+    from the coupling list. Bags are compared as multisets (their order is checked below)."""
+    rng = random.Random(seed)
+    senders, receivers = rng.randint(2, 6), rng.randint(1, 30)
+    couplings = sorted({(rng.randrange(senders), rng.randrange(receivers), rng.choice("abc"))
+                        for _ in range(rng.randint(1, 4 * receivers))})  # fmt: skip
+    expected: list[dict[str, list[int]]] = [{} for _ in range(receivers)]
+    for sender, receiver, port in couplings:
+        expected[receiver].setdefault(port, []).append(sender)
+    got = _broadcast_inputs(couplings, senders, receivers)
+    assert [{p: sorted(bag) for p, bag in x.items()} for x in got] == [{p: sorted(b) for p, b in x.items()} for x in expected]
+
+
+def test_bags_keep_their_order_whether_or_not_receivers_share_inputs() -> None:
+    """Two senders into one port of 3 receivers (plain delivery) and of 12 (shared inputs): the same order of
+    values in the bag. Catches a shared-inputs merge that concatenates in the other order."""
+    for receivers in (3, 12):
+        couplings = [(sender, k, "a") for sender in (0, 1) for k in range(receivers)]
+        assert _broadcast_inputs(couplings, 2, receivers) == [{"a": [0, 1]}] * receivers
+
+
+def test_a_model_may_not_change_inputs_it_shares() -> None:
+    """A receiver of a broadcast that pops its inputs would take them from every other receiver: refused."""
+
+    class Greedy(Listener):
+        __slots__ = ()
+
+        def delta_ext(self, s: int, e: float, x: Inputs) -> int:
+            x.pop(Listener.a)  # type: ignore[attr-defined]
+            return s
+
+    top = Coupled("top")
+    source = Source("s", 1)
+    greedy = [Greedy(f"g{k}") for k in range(12)]
+    top.add_components(source, *greedy)
+    for model in greedy:
+        top.connect(source, Source.out, model, Listener.a)
+    with pytest.raises(FiredevsError) as raised:
+        Simulator(top).run()
+    chain = [raised.value, raised.value.__cause__]
+    assert any(isinstance(error, ModelError) and "read-only" in str(error) for error in chain)
+
+
+def test_ports_of_different_arrays_hash_apart() -> None:
+    """Port k of every array hashed alike (int's hash, the index) made a broadcast to n models with arrays of
+    their own quadratic in n; ports now hash as they compare, by identity."""
+    models = [Coupled(f"m{k}") for k in range(50)]
+    first_ports = [model.add_in_ports("p", 2, int)[0] for model in models]
+    assert len({hash(port) for port in first_ports}) == len(first_ports)
+
+
+def test_a_sub_model_simulated_after_its_parent_sends_out_of_itself() -> None:
+    """The parent's simulator fills the relay of the sub-model's EOC with the parent's route (to a sink); a
+    simulator built on the sub-model afterwards must route its outputs out of the sub-model. Catches a
+    simulator that fills only empty relays (the sub-model's output then goes to the parent's sink)."""
+    parent, inner = Coupled("parent"), Coupled("inner")
+    inner.add_out_port("out", int)
+    generators = [Generator(f"g{k}", count=1) for k in range(3)]
+    inner.add_components(*generators)
+    for generator in generators:
+        inner.connect(generator, Generator.out, inner, "out")
+    sink = Recorder("sink")
+    parent.add_components(inner, sink)
+    parent.connect(inner, "out", sink, Recorder.in_)
+    first = Simulator(parent)
+    second = Simulator(inner)
+    with pytest.raises(SimulationError):
+        first.run()  # the sub-model's simulator took the models
+    second.run()
+    assert [(event.port, event.value) for event in second.outputs] == [("out", 0)] * 3
+    assert sink.state == Recorder("fresh").state  # nothing reached the parent's sink

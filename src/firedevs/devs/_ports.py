@@ -105,7 +105,7 @@ class ArrayPort(int, Port):
     else. Its name (``prefix`` + its position in the array), direction, value type and owner are
     its array's, held by the class of the array's ports (one made per array, `port_array_class`),
     so that an array of a million ports costs a million ints and nothing more. It is a port, not a
-    number: compared by identity (hashed by its index), and always true."""
+    number: compared and hashed by identity, and always true."""
 
     __slots__ = ()
     # Set on the class of each array by `port_array_class`.
@@ -125,9 +125,10 @@ class ArrayPort(int, Port):
     def name(self) -> str:  # type: ignore[override]
         return f"{self.prefix}{int(self) - self.first}"
 
-    # int's hash (the index): equal for an equal port, and int's own C function, fast in the dicts
-    # of outputs. Equality is identity:
-    __hash__ = int.__hash__
+    # Hashed by identity, as it compares: int's hash (the index) would give port k of every array the
+    # same hash, and a broadcast to n models with arrays of their own n colliding keys (quadratic).
+    # object's hash is a C function too, as fast in the dicts of outputs. Equality is identity:
+    __hash__ = object.__hash__
 
     # not object's, whose NotImplemented would let int's compare the index with a number.
     def __eq__(self, other: object) -> bool:

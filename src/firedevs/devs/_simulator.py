@@ -18,7 +18,7 @@ import heapq
 import math
 import operator
 from collections.abc import Callable
-from typing import Any, NamedTuple
+from typing import Any, NamedTuple, NoReturn
 
 from firedevs.devs._model import INFINITY, Atomic, Model, claim, iter_models
 from firedevs.devs._ports import Port, type_name
@@ -117,9 +117,20 @@ class _Bag(list):  # type: ignore[type-arg]
 class _SharedInputs(dict):  # type: ignore[type-arg]
     """The inputs (port -> bag) of several receivers of one large fan-out, made once for all of them:
     never changed once made (a receiver that gets more inputs is given a new one, made once for all
-    the receivers in the same case), so that a broadcast to n models makes no mapping per receiver."""
+    the receivers in the same case), so that a broadcast to n models makes no mapping per receiver.
+
+    Read-only: a receiver changing it would change the inputs of every other receiver, so the
+    mutating methods raise (the kernel fills one through ``dict.__setitem__`` while making it)."""
 
     __slots__ = ()
+
+    def _refuse(self, *args: Any, **kwargs: Any) -> NoReturn:
+        raise ModelError(
+            "a model changed its inputs in delta_ext or delta_conf; they are read-only (a broadcast's "
+            "receivers share them): copy them first, e.g. dict(x)"
+        )
+
+    __setitem__ = __delitem__ = pop = popitem = clear = update = setdefault = __ior__ = _refuse  # type: ignore[assignment]
 
 
 #: Routes to more destinations than this (flat pairs: twice as many slots) share their receivers' inputs.
@@ -131,11 +142,11 @@ def _extended_inputs(box: _SharedInputs, port: Port, values: Any) -> _SharedInpu
     extension = _SharedInputs(box)
     bag = box.get(port)
     if bag is None:
-        extension[port] = values
+        dict.__setitem__(extension, port, values)
     else:
         merged = _Bag(bag)
         merged += values
-        extension[port] = merged
+        dict.__setitem__(extension, port, merged)
     return extension
 
 
@@ -145,7 +156,9 @@ def _deliver_fanout(dests: Any, values: Any, inbox: dict[Any, Any]) -> int:
     mapping per port and those that had the same shared inputs sharing their extension. Returns
     the number of receivers inside the root (``OUTSIDE`` is not one)."""
     fresh: dict[Port, _SharedInputs] = {}
-    extended: dict[tuple[int, Port], _SharedInputs] = {}
+    # Keyed by the id of the shared inputs extended, which the entry keeps alive: once its last
+    # receiver has moved on, a freed mapping's id could be reused by one made later in this call.
+    extended: dict[tuple[int, Port], tuple[_SharedInputs, _SharedInputs]] = {}
     receivers = 0
     for i in range(0, len(dests), 2):
         dst = dests[i]
@@ -158,10 +171,10 @@ def _deliver_fanout(dests: Any, values: Any, inbox: dict[Any, Any]) -> int:
             inbox[dst] = shared
         elif type(box) is _SharedInputs:
             key = (id(box), dst_port)
-            shared = extended.get(key)
-            if shared is None:
-                shared = extended[key] = _extended_inputs(box, dst_port, values)
-            inbox[dst] = shared
+            entry = extended.get(key)
+            if entry is None:
+                entry = extended[key] = (box, _extended_inputs(box, dst_port, values))
+            inbox[dst] = entry[1]
         else:
             bag = box.get(dst_port)
             if bag is None:
