@@ -250,7 +250,7 @@ class Atomic(Model):
         self._tl = 0.0
         self._tn = INFINITY
         self._rank = 0
-        self._routes: tuple[tuple[Any, ...], ...] = ()
+        self._routes: tuple[Any, ...] | list[Any] = ()  # the route table (see _routing), set by the simulator
 
     def ta(self, s: Any) -> float:
         raise ModelError(f"atomic model {self.name!r} ({type(self).__name__}) defines no ta")
@@ -320,6 +320,7 @@ def port_links(table: tuple[Any, ...] | list[Any], index: int) -> tuple[Any, ...
     if head is not None:
         return (head, tail)
     if type(tail) is _Relay:
+        # The relay's coupling, never its contents: those are the route the last simulator resolved.
         return (tail.model, tail.port)
     return tail  # type: ignore[no-any-return]
 
@@ -495,7 +496,9 @@ def _pairs(links: tuple[Any, ...] | list[Any]) -> Iterator[tuple[Any, Any]]:
     return zip(iterator, iterator)
 
 
-_SMALL_PORT_COUNT = 64
+#: Link tables (and the route tables shared with them) of models with more output ports than this are
+#: lists, changed in place (a port array's model); smaller ones are tuples, shared until changed.
+SMALL_TABLE_PORTS = 64
 
 
 def _extended(table: tuple[Any, ...] | list[Any], count: int) -> tuple[Any, ...] | list[Any]:
@@ -514,7 +517,7 @@ def _replace(table: tuple[Any, ...] | list[Any], index: int, slots: tuple[Any, A
     if type(table) is list:
         table[k : k + 2] = slots
         return table
-    if len(table) > 2 * _SMALL_PORT_COUNT:
+    if len(table) > 2 * SMALL_TABLE_PORTS:
         changed = list(table)
         changed[k : k + 2] = slots
         return changed

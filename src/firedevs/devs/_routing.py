@@ -20,14 +20,12 @@ import sys
 from collections.abc import Iterator
 from typing import Any
 
-from firedevs.devs._model import Atomic, Coupled, Model, _pairs, _Relay, port_links
+from firedevs.devs._model import SMALL_TABLE_PORTS, Atomic, Coupled, Model, _pairs, _Relay, port_links
 from firedevs.devs._ports import Port, type_name
 from firedevs.errors import CouplingError
 
 #: The destination "model" of a route that leaves the root model.
 OUTSIDE = object()
-#: Route tables of models with more output ports than this are lists (a port array's model).
-_SMALL_ROUTE_PORTS = 64
 
 
 def route_table_of(routes: tuple[tuple[Any, ...], ...]) -> tuple[Any, ...]:
@@ -167,7 +165,7 @@ class RouteTable:
             table[k : k + 2] = (route[0], route[1]) if len(route) == 2 else (None, route)
         if table is None:
             return links
-        return tuple(table) if len(table) <= 2 * _SMALL_ROUTE_PORTS else table
+        return tuple(table) if len(table) <= 2 * SMALL_TABLE_PORTS else table
 
     def root_input_routes(self) -> tuple[tuple[Any, ...], ...]:
         """The routes of each input port of the root, by port index."""

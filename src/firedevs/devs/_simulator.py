@@ -133,8 +133,23 @@ class _SharedInputs(dict):  # type: ignore[type-arg]
     __setitem__ = __delitem__ = pop = popitem = clear = update = setdefault = __ior__ = _refuse  # type: ignore[assignment]
 
 
-#: Routes to more destinations than this (flat pairs: twice as many slots) share their receivers' inputs.
-_SHARING_FANOUT = 16
+#: Flat routes longer than this many slots (two per destination: more than 8 destinations) share
+#: their receivers' inputs.
+_SHARING_ROUTE_SLOTS = 16
+
+
+def _merge(box: dict[Port, Any], port: Port, values: Any) -> None:
+    """Add ``values`` to the bag of ``port`` in a receiver's own inputs ``box`` (a sender's bag is never
+    grown: the first merge copies it into a bag of the simulator's)."""
+    bag = box.get(port)
+    if bag is None:
+        box[port] = values
+    elif type(bag) is _Bag:
+        bag += values
+    else:
+        merged = _Bag(bag)
+        merged += values
+        box[port] = merged
 
 
 def _extended_inputs(box: _SharedInputs, port: Port, values: Any) -> _SharedInputs:
@@ -176,15 +191,7 @@ def _deliver_fanout(dests: Any, values: Any, inbox: dict[Any, Any]) -> int:
                 entry = extended[key] = (box, _extended_inputs(box, dst_port, values))
             inbox[dst] = entry[1]
         else:
-            bag = box.get(dst_port)
-            if bag is None:
-                box[dst_port] = values
-            elif type(bag) is _Bag:
-                bag += values
-            else:
-                merged = _Bag(bag)
-                merged += values
-                box[dst_port] = merged
+            _merge(box, dst_port, values)
         if dst is not OUTSIDE:
             receivers += 1
     return receivers
@@ -561,7 +568,7 @@ class Simulator:
                 if dst is None:
                     dests = routes[k + 1]
                     n = len(dests)
-                    if n > _SHARING_FANOUT:
+                    if n > _SHARING_ROUTE_SLOTS:
                         messages += count * _deliver_fanout(dests, values, inbox)
                         continue
                     if not n:
@@ -579,15 +586,7 @@ class Simulator:
                     elif type(box) is _SharedInputs:
                         inbox[dst] = _extended_inputs(box, dst_port, values)
                     else:
-                        bag = box.get(dst_port)
-                        if bag is None:
-                            box[dst_port] = values
-                        elif type(bag) is _Bag:
-                            bag += values
-                        else:
-                            merged = _Bag(bag)
-                            merged += values
-                            box[dst_port] = merged
+                        _merge(box, dst_port, values)
                     if dst is not outside:
                         messages += count
                     if i == n:
