@@ -328,3 +328,19 @@ def test_messages_sent_across_a_weather_change(neighbourhood: Neighbourhood) -> 
     cells, sent, _ = reader.state.messages_sent(time_s)  # type: ignore[union-attr]
     assert len(expected) > 100
     assert dict(zip(cells.tolist(), sent.tolist(), strict=True)) == expected
+
+
+@pytest.mark.parametrize("precision", TimePrecision, ids=lambda p: p.value)
+def test_a_fire_stopped_mid_way_reports_only_the_cells_ignited(precision: TimePrecision) -> None:
+    """Stopped at ``until_s``, the cells with an arrival time are exactly those the oracle lights by
+    then. Catches a reader of the per-cell slots that forgets that an unburned cell's slot holds the
+    earliest message on its way to it (``_front._claim``): those cells would show that time."""
+    scenario = replace(patchwork_scenario(4, 50, 50, weather=(WeatherEntry(0.0, 3.0, 250.0),),
+                                          ignitions=(Ignition(25, 25, 0.0),)), until_s=400.0)  # fmt: skip
+    expected = oracle_arrival_times(scenario)
+    lit = expected <= 400.0
+    assert 200 < lit.sum() < 0.8 * lit.size  # the fire is stopped part-way
+    assert np.nanmin(np.abs(expected - 400.0)) > 1e-3  # no arrival within rounding of the stop
+    actual = simulate(scenario, Form.ATOMIC, precision=precision).arrival_time_s
+    np.testing.assert_array_equal(~np.isnan(actual), lit)
+    np.testing.assert_allclose(actual[lit], expected[lit], rtol=RTOL if precision is TimePrecision.FLOAT64 else 2**-24)

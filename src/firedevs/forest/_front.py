@@ -31,15 +31,27 @@ when the time is known to have passed it (a map, the end, or a full list); the m
 counts these transitions too (``end_time_s`` in ``cellspace.py``). So a cell costs fewer than K
 heap events: 2.7 per ignition on the uniform benchmark, 4.9 on the 53-fuel patchwork (measured,
 docs/performance.md), where most events find that their target was ignited meanwhile by a faster
-neighbour and only re-key the cell. Such an event cannot be removed without finding the heap
-entries of a newly ignited cell's burning neighbours, that is a heap position per cell.
+neighbour and only re-key the cell.
+
+Most of those are cut by *claims* (``_claim``), Dijkstra's tentative distances kept in the slot
+an unburned cell has for its arrival time: a message is kept as useful only when no kept message
+reaches its target earlier, and the earliest kept is written in the target's slot (NaN: none). A
+message dropped so would have found its target burning (the earliest one, never dropped, lights it
+first), so the fire is the same to the bit; a cell then leaves the heap as soon as its remaining
+messages are all beaten. Measured (docs/performance.md): 1.5 times the ignitions per CPU second on
+the 53-fuel patchwork, 1.26 times on the uniform fire, for no byte more. A weather change forgets
+the claims (departures change) and claims anew; ``CellSpaceState.arrival`` reads NaN for every
+cell not ignited. What claims cannot cut is a message beaten by one claimed later (a faster
+neighbour ignited after it was keyed): that needs the heap entries of a newly ignited cell's
+burning neighbours, a heap position per cell.
 
 A departure is ``t_ref + distance / rate`` as in ``spread.py``, operation for operation: for a cell
 ignited under the weather in force, ``t_ref`` is its ignition and ``distance / rate`` the class's
 delay (the same float64 division); after a weather change (``change_rates``, spec eq. 5) each
 entry keeps, per direction, the distance still to go at the change (``aux_val``), or, for a
 message already gone, its departure (bit i set in ``aux_done``, an unsigned integer of at least K
-bits). Entries carry their own float64 ``t_ref``, so that storing arrival times in float32 rounds the output and never the fire.
+bits). Entries carry their own float64 ``t_ref``, so that storing arrival times in float32 rounds
+the output and never the fire.
 
 Compiled without numba's runtime (``_nrt=False``): the front allocates nothing, and the runtime's
 atomic reference counts on the arrays handed between the inlined helpers took half the time.
@@ -160,7 +172,27 @@ def _path_open(row, col, i, n_moves, cols, phase):
 
 
 @njit(**_INLINE)
-def _next(cell, k, t_ref, aux, t, strict, rows, cols, n_moves, phase, tables):
+def _claim(neighbour, dep, arrival):
+    """Whether a message reaching the unburned ``neighbour`` at ``dep`` (finite) may still ignite it,
+    that is whether no message kept so far reaches it earlier; if so, it is kept, and the earliest
+    kept is recorded in the neighbour's arrival slot, rounded up when the slot is float32 (NaN: none).
+    Exact: a message is dropped only when a kept one arrives strictly earlier, and the earliest kept
+    one is never dropped (its departure is not above the recorded time), so it ignites the neighbour."""
+    known = arrival[neighbour]
+    if dep > known:  # False when known is NaN
+        return False
+    if not dep >= known:
+        arrival[neighbour] = dep
+        if arrival[neighbour] < dep:
+            # float32 rounded it down (a dropped message must arrive later than the record): dep times
+            # 1 + 2^-23 is at least the next float32 above dep, whose ulp is at most dep 2^-23, so it
+            # rounds to a float32 >= dep. (np.nextafter would step in float64 and round back.)
+            arrival[neighbour] = dep * (1.0 + 2.0**-23)
+    return True
+
+
+@njit(**_INLINE)
+def _next(cell, k, t_ref, aux, t, strict, rows, cols, n_moves, phase, tables, arrival):
     """(earliest departure after ``t``, or at ``t`` unless ``strict``, toward an unburned neighbour
     (inf if none), last departure of all (-inf if the cell has no open move)) of ``cell``, of class ``k``."""
     row = cell // cols
@@ -175,7 +207,9 @@ def _next(cell, k, t_ref, aux, t, strict, rows, cols, n_moves, phase, tables):
             dep = _departure(i, k, t_ref, aux, tables)
             if dep > last:
                 last = dep
-            if dep < useful and (dep > t or (not strict and dep == t)) and phase[r * cols + c] == UNBURNED:
+            neighbour = r * cols + c
+            if ((dep > t or (not strict and dep == t)) and dep < np.inf and phase[neighbour] == UNBURNED
+                    and _claim(neighbour, dep, arrival) and dep < useful):  # fmt: skip
                 useful = dep
     return useful, last
 
@@ -248,7 +282,7 @@ def ignite(cell, t, rows, cols, n_moves, arrival, phase, classes, tables, heap, 
     counters[IGNITED] += 1
     phase[cell] = BURNING
     k = classes[cell]
-    useful, last = _next(cell, k, t, -1, t, False, rows, cols, n_moves, phase, tables)
+    useful, last = _next(cell, k, t, -1, t, False, rows, cols, n_moves, phase, tables, arrival)
     _place(cell, k, t, -1, useful, last, t, phase, heap, smoulder, counters)
 
 
@@ -303,7 +337,7 @@ def _run_events(t_limit, at_least_one, rows, cols, n_moves, arrival, phase, clas
                         # New entries have keys >= t: the cell being run stays at the top.
                         ignite(neighbour, t, rows, cols, n_moves, arrival, phase, classes, tables, heap, smoulder,
                                counters)  # fmt: skip
-                    elif t < dep < useful:
+                    elif t < dep < np.inf and _claim(neighbour, dep, arrival) and dep < useful:
                         useful = dep
         if useful < np.inf:
             h_key[0] = useful
@@ -367,8 +401,8 @@ def _keep_distances(e, t_change, packed, t_ref, aux, distances, rows, cols, n_mo
 
 
 @njit(**_INLINE)
-def _change_rates(t_change, distances, old_tables, new_tables, rows, cols, n_moves, phase, heap, smoulder,
-                 new_heap, new_smoulder, cells, counters, marks):  # fmt: skip
+def _change_rates(t_change, distances, old_tables, new_tables, rows, cols, n_moves, arrival, phase, heap, smoulder,
+                  new_heap, new_smoulder, cells, counters, marks):  # fmt: skip
     """A weather change at ``t_change``: each message not yet gone keeps the distance still to go
     (spec eq. 5) and goes on at the new rate. Every burning cell (heap and smouldering list, whose
     cells ``cells`` has room for) gets row e of the new tables' distances and is placed anew in
@@ -387,10 +421,22 @@ def _change_rates(t_change, distances, old_tables, new_tables, rows, cols, n_mov
         e += 1
     counters[SIZE] = 0
     counters[SMOULDERING] = 0
+    # The earliest messages recorded in unburned cells (``_claim``) were those of the old rates: forget
+    # them (every such cell neighbours a burning one) before the new departures are claimed.
+    d_row, d_col, _, _ = _moves(n_moves)
+    for j in range(e):
+        cell = cells[j] & _CELL_MASK
+        row = cell // cols
+        col = cell - row * cols
+        for i in range(n_moves):
+            r = row + d_row[i]
+            c = col + d_col[i]
+            if 0 <= r < rows and 0 <= c < cols and phase[r * cols + c] == UNBURNED:
+                arrival[r * cols + c] = np.nan
     for j in range(e):
         cell = cells[j] & _CELL_MASK
         k = cells[j] >> _CLASS_SHIFT
-        useful, last = _next(cell, k, t_change, j, t_change, False, rows, cols, n_moves, phase, new_tables)
+        useful, last = _next(cell, k, t_change, j, t_change, False, rows, cols, n_moves, phase, new_tables, arrival)
         if useful == np.inf and last <= t_change and last > marks[0]:
             marks[0] = last  # its last message left at the change: Ash then
         _place(cell, k, t_change, j, useful, last, t_change, phase, new_heap, new_smoulder, counters)
@@ -461,10 +507,10 @@ def _compiled(n_moves: int) -> Front:
                            smoulder, counters, result)  # fmt: skip
 
     @njit(**_JIT)
-    def change_rates(t_change, distances, old_tables, new_tables, rows, cols, phase, heap, smoulder, new_heap,
-                     new_smoulder, cells, counters, marks):  # fmt: skip
-        _change_rates(t_change, distances, old_tables, new_tables, rows, cols, n_moves, phase, heap, smoulder,
-                      new_heap, new_smoulder, cells, counters, marks)  # fmt: skip
+    def change_rates(t_change, distances, old_tables, new_tables, rows, cols, arrival, phase, heap, smoulder,
+                     new_heap, new_smoulder, cells, counters, marks):  # fmt: skip
+        _change_rates(t_change, distances, old_tables, new_tables, rows, cols, n_moves, arrival, phase, heap,
+                      smoulder, new_heap, new_smoulder, cells, counters, marks)  # fmt: skip
 
     @njit(**_JIT)
     def messages_sent(t, rows, cols, phase, tables, heap, smoulder, counters, out_cells, out_sent):

@@ -39,7 +39,7 @@ class CellSpaceState:
     force and the front (a heap and a list of smouldering cells, see ``_front``)."""
 
     __slots__ = (
-        "rows", "cols", "n_moves", "front", "landscape_rates", "weather_index", "arrival", "phase", "classes",
+        "rows", "cols", "n_moves", "front", "landscape_rates", "weather_index", "times", "phase", "classes",
         "tables", "heap", "smoulder", "counters", "marks", "clock", "result",
     )  # fmt: skip
 
@@ -61,7 +61,9 @@ class CellSpaceState:
         # until the Rothermel model's first table comes.
         self.tables = (landscape_rates.distances_m, np.zeros((count, moves)), np.zeros((0, moves)),
                        np.zeros(0, _done_bits(moves)))  # fmt: skip
-        self.arrival = np.full(rows * cols, np.nan, dtype=np.dtype(precision.value))
+        # Per cell: its arrival time once ignited; while unburned, the earliest message known to be on
+        # its way to it (``_front._claim``), or NaN.
+        self.times = np.full(rows * cols, np.nan, dtype=np.dtype(precision.value))
         self.phase = np.zeros(rows * cols, dtype=np.uint8)
         self.phase[landscape_rates.nonflammable()] = _front.NONFLAMMABLE
         self.counters = np.zeros(_front.COUNTERS, dtype=np.int64)
@@ -72,6 +74,13 @@ class CellSpaceState:
         capacity = 2 * (rows + cols) + 16
         self.heap = _entries(capacity)
         self.smoulder = _entries(capacity)
+
+    @property
+    def arrival(self) -> np.ndarray:
+        """Arrival times (s) per cell, NaN where never ignited: a copy, in the precision of the state."""
+        arrival = self.times.copy()
+        arrival[self.phase < _front.BURNING] = np.nan
+        return arrival
 
     @property
     def size(self) -> int:
@@ -103,7 +112,7 @@ class CellSpaceState:
     def ignite(self, cell: int, time_s: float) -> None:
         if self.size + 1 > self.heap[0].shape[0] or self.counters[_front.SMOULDERING] + 1 > self.smoulder[0].shape[0]:
             self.make_room(-math.inf)
-        self.front.ignite_cell(cell, time_s, self.rows, self.cols, self.arrival, self.phase, self.classes,
+        self.front.ignite_cell(cell, time_s, self.rows, self.cols, self.times, self.phase, self.classes,
                                self.tables, self.heap, self.smoulder, self.counters)  # fmt: skip
 
     def run(self, t_limit: float, at_least_one: bool) -> tuple[int, float]:
@@ -111,7 +120,7 @@ class CellSpaceState:
         sent, last = 0, -math.inf
         while True:
             status = self.front.run_events(
-                t_limit, at_least_one and sent == 0, self.rows, self.cols, self.arrival, self.phase,
+                t_limit, at_least_one and sent == 0, self.rows, self.cols, self.times, self.phase,
                 self.classes, self.tables, self.heap, self.smoulder, self.counters, self.result,
             )  # fmt: skip
             if self.result[0]:
@@ -134,9 +143,9 @@ class CellSpaceState:
         new_tables = (table.distances_m, rates, np.empty((burning, moves)), np.zeros(burning, _done_bits(moves)))
         capacity = max(self.heap[0].shape[0], self.smoulder[0].shape[0], burning + 16)
         heap, smoulder = _entries(capacity), _entries(capacity)
-        self.front.change_rates(time_s, table.distances_m, self.tables, new_tables, self.rows, self.cols, self.phase,
-                                self.heap, self.smoulder, heap, smoulder, np.empty(burning, np.int64), self.counters,
-                                self.marks)  # fmt: skip
+        self.front.change_rates(time_s, table.distances_m, self.tables, new_tables, self.rows, self.cols, self.times,
+                                self.phase, self.heap, self.smoulder, heap, smoulder, np.empty(burning, np.int64),
+                                self.counters, self.marks)  # fmt: skip
         self.tables, self.heap, self.smoulder = new_tables, heap, smoulder
         self.weather_index = weather_index
 
@@ -168,7 +177,7 @@ class CellSpaceState:
         distances kept at a weather change). Not the class index (the landscape's layer as the
         model reads it) nor the rates, a view of the landscape's table, which the Rothermel model
         holds; the front divides each distance by its rate when it needs a departure."""
-        arrays = [self.arrival, self.phase, *self.tables[2:], *self.heap, *self.smoulder, self.counters, self.marks]
+        arrays = [self.times, self.phase, *self.tables[2:], *self.heap, *self.smoulder, self.counters, self.marks]
         return sum(array.nbytes for array in arrays if array.base is None)
 
 
