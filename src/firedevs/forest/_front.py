@@ -53,6 +53,9 @@ message already gone, its departure (bit i set in ``aux_done``, an unsigned inte
 bits). Entries carry their own float64 ``t_ref``, so that storing arrival times in float32 rounds
 the output and never the fire.
 
+At 10^8 cells an ignition costs twice its time at 4 x 10^6 (cache misses on the per-cell arrays and
+the rates table): each event prefetches what the likely next one (the top's smallest child) reads.
+
 Compiled without numba's runtime (``_nrt=False``): the front allocates nothing, and the runtime's
 atomic reference counts on the arrays handed between the inlined helpers took half the time.
 """
@@ -62,7 +65,10 @@ from __future__ import annotations
 import numpy as np
 from typing import Any, NamedTuple
 
-from numba import njit
+from llvmlite import ir
+from numba import njit, types
+from numba.core import cgutils
+from numba.extending import intrinsic
 
 from firedevs.errors import ModelError
 from firedevs.fire import Neighbourhood, neighbour_offsets
@@ -119,6 +125,24 @@ if sorted(int(n) for n in Neighbourhood) != [8, 16, 24]:
 
 _JIT = {"cache": True, "_nrt": False}
 _INLINE = {"cache": True, "inline": "always", "_nrt": False}
+
+
+@intrinsic
+def _prefetch(typingctx, array, index):
+    """Ask the CPU to bring ``array[index]`` (C-contiguous) into its caches, for reading (LLVM's
+    prefetch: a hint with no effect on any result; an index outside the array is allowed, since a
+    prefetch never faults)."""
+
+    def codegen(context, builder, signature, args):
+        data = context.make_array(signature.args[0])(context, builder, args[0]).data
+        pointer = builder.bitcast(builder.gep(data, [args[1]]), ir.IntType(8).as_pointer())
+        i32 = ir.IntType(32)
+        function = cgutils.get_or_insert_function(
+            builder.module, ir.FunctionType(ir.VoidType(), [pointer.type, i32, i32, i32]), "llvm.prefetch.p0")
+        builder.call(function, [pointer, i32(0), i32(3), i32(1)])
+        return context.get_dummy_value()
+
+    return types.void(array, types.intp), codegen
 
 
 @njit(**_INLINE)
@@ -318,6 +342,19 @@ def _run_events(t_limit, at_least_one, rows, cols, n_moves, arrival, phase, clas
         packed, t_ref, aux = h_cell[0], h_tref[0], h_aux[0]
         cell = packed & _CELL_MASK
         k = packed >> _CLASS_SHIFT
+        # The smallest child of the top is likely the next event: fetch what it will read while this
+        # one runs (its neighbours' phases and slots, its rates row).
+        size = counters[SIZE]
+        if size > 1:
+            child = 1
+            for other in range(2, min(5, size)):
+                if h_key[other] < h_key[child]:
+                    child = other
+            ahead = h_cell[child] & _CELL_MASK
+            for d in (-cols, 0, cols):
+                _prefetch(phase, ahead + d)
+                _prefetch(arrival, ahead + d)
+            _prefetch(tables[1], (h_cell[child] >> _CLASS_SHIFT) * n_moves)
         row = cell // cols
         col = cell - row * cols
         # One pass: send the messages due at t, and find the next useful one (as _next, strict).
