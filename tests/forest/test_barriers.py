@@ -18,7 +18,7 @@ Wrong implementations these tests catch:
   the oracle so mutated (its ``crossed_cells`` returning nothing), 40 x 40: 780 cells burn beyond the line off
   the vertices with 16 and with 24, 741 beyond the line through them with 24 (with 16 that line's supercover,
   three cells across, is too wide for a knight's move). On the atomic form so mutated (`spread.move_paths`
-  giving no cells, patched before the front is compiled, in a fresh numba cache; not committed): 7 of the
+  giving no cells, patched before the front is compiled; not committed): 7 of the
   tests below fail (16: the line off the vertices, both files; 24: both lines and the FARSITE project).
 - **A form that disagrees with the oracle** (`tests/forest/oracle.py`, which finds the move paths by sampling
   the segments) on the times of the cells that do burn.

@@ -344,3 +344,39 @@ def test_a_fire_stopped_mid_way_reports_only_the_cells_ignited(precision: TimePr
     actual = simulate(scenario, Form.ATOMIC, precision=precision).arrival_time_s
     np.testing.assert_array_equal(~np.isnan(actual), lit)
     np.testing.assert_allclose(actual[lit], expected[lit], rtol=RTOL if precision is TimePrecision.FLOAT64 else 2**-24)
+
+
+_STALE_CACHE_PROBE = """
+import os, sys
+import numpy as np
+if sys.argv[1] == "mutant":  # the move-path tables emptied while the front is built: its cache then holds them
+    import firedevs.forest.spread as spread
+    real = spread.move_paths
+    spread.move_paths = lambda n: tuple(() for _ in real(n))
+    import firedevs.forest._front
+    spread.move_paths = real
+from firedevs.fire import FuelMoisture, Neighbourhood
+from firedevs.forest.run import simulate
+from firedevs.forest.scenario import Form, Grid, Ignition, Scenario, Terrain, WeatherEntry
+line = tuple((row, 5) for row in range(12))
+scenario = Scenario(name="probe", grid=Grid(12, 12, 1.0), fuel_model=1, moisture=FuelMoisture(0.06, 0.07, 0.08, 0.9, 1.2),
+                    terrain=Terrain(0.0, 0.0), weather=(WeatherEntry(0.0, 2.0, 270.0),),
+                    ignitions=(Ignition(6, 2, 0.0),), nonflammable=line, neighbourhood=Neighbourhood.KNIGHT_16)
+print(int(np.count_nonzero(~np.isnan(simulate(scenario, Form.ATOMIC).arrival_time_s[:, 6:]))))
+"""
+
+
+@pytest.mark.slow  # two cold compilations of the 16-move front (about a minute)
+def test_changed_move_tables_are_not_run_from_a_stale_cache(tmp_path) -> None:
+    """numba freezes the front's move tables (computed from other modules) into the code it caches, keyed on
+    _front.py alone: a front compiled with other tables (here with no move paths, so knights jump a one-cell
+    line) must not be loaded from the cache by a process whose tables differ (the fingerprint closure
+    variable of `_front._compiled`). Without it the second run burned 72 cells beyond the line."""
+    import os
+    import subprocess
+    import sys
+
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "cache")}
+    burned = [subprocess.run([sys.executable, "-c", _STALE_CACHE_PROBE, kind], env=env, capture_output=True, text=True,
+                             check=True).stdout.split()[-1] for kind in ("mutant", "real")]  # fmt: skip
+    assert burned == ["72", "0"]

@@ -62,8 +62,10 @@ atomic reference counts on the arrays handed between the inlined helpers took ha
 
 from __future__ import annotations
 
-import numpy as np
+import hashlib
 from typing import Any, NamedTuple
+
+import numpy as np
 
 from llvmlite import ir
 from numba import njit, types
@@ -528,29 +530,46 @@ class Front(NamedTuple):
     messages_sent: Any
 
 
+def _tables_fingerprint(n_moves: int) -> int:
+    """A 60-bit digest of the move tables of ``n_moves`` moves (``_move_table``)."""
+    d_row, d_col, path_row, path_col, per_move = _move_table(Neighbourhood(n_moves))
+    digest = hashlib.sha256(b"".join(a.tobytes() for a in (d_row, d_col, path_row, path_col)) + bytes([per_move]))
+    return int.from_bytes(digest.digest()[:8], "little") >> 4
+
+
 def _compiled(n_moves: int) -> Front:
     """The entry points for ``n_moves`` moves: wrappers whose ``n_moves`` is a constant, so that numba
     compiles one version of the loops per neighbourhood (and caches each: the closure's value is part
-    of the cache's key)."""
+    of the cache's key).
+
+    The move tables are module globals computed from other modules (``fire.neighbour_offsets``,
+    ``spread.move_paths``), which numba freezes into the code it caches on disk, keyed on this file
+    only: each wrapper also closes over the tables' fingerprint, so that changed tables make a new
+    cache key and a fresh compilation instead of a stale front beside an up-to-date coupled form."""
+    fingerprint = _tables_fingerprint(n_moves)
 
     @njit(**_JIT)
     def ignite_cell(cell, t, rows, cols, arrival, phase, classes, tables, heap, smoulder, counters):
+        fingerprint  # noqa: B018 - a free variable: part of numba's cache key (see above)
         _ignite_cell(cell, t, rows, cols, n_moves, arrival, phase, classes, tables, heap, smoulder, counters)
 
     @njit(**_JIT)
     def run_events(t_limit, at_least_one, rows, cols, arrival, phase, classes, tables, heap, smoulder, counters,
                    result):  # fmt: skip
+        fingerprint  # noqa: B018
         return _run_events(t_limit, at_least_one, rows, cols, n_moves, arrival, phase, classes, tables, heap,
                            smoulder, counters, result)  # fmt: skip
 
     @njit(**_JIT)
     def change_rates(t_change, distances, old_tables, new_tables, rows, cols, arrival, phase, heap, smoulder,
                      new_heap, new_smoulder, cells, counters, marks):  # fmt: skip
+        fingerprint  # noqa: B018
         _change_rates(t_change, distances, old_tables, new_tables, rows, cols, n_moves, arrival, phase, heap,
                       smoulder, new_heap, new_smoulder, cells, counters, marks)  # fmt: skip
 
     @njit(**_JIT)
     def messages_sent(t, rows, cols, phase, tables, heap, smoulder, counters, out_cells, out_sent):
+        fingerprint  # noqa: B018
         return _messages_sent(t, rows, cols, n_moves, phase, tables, heap, smoulder, counters, out_cells, out_sent)
 
     return Front(ignite_cell, run_events, change_rates, messages_sent)

@@ -33,7 +33,8 @@ class SpreadRequest:
 @dataclasses.dataclass(frozen=True)
 class RatesTable:
     """The landscape's rates under the weather entry ``weather_index``, in force from ``time_s``:
-    row k of ``rates_mps`` (classes, 8) holds the rates (m/s) toward the 8 neighbours of site class k."""
+    row k of ``rates_mps`` (classes, K) holds the rates (m/s) toward the K neighbours of site class k
+    (the scenario's neighbourhood, in the order of `firedevs.fire.neighbour_offsets`)."""
 
     time_s: float
     weather_index: int

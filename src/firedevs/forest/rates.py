@@ -11,13 +11,13 @@ atomic's answers, the atomic form directly), which is what lets them agree to th
 Why classes rather than rates per burning cell: the fire package is vectorised numpy, not
 callable from the compiled front, and calling it per ignition would cost microseconds per cell.
 Integer layers (LANDFIRE, .lcp) have few distinct triples (at most 53 fuels x 91 slopes x 360
-aspects); the table then costs 64 bytes per class and weather entry and the grid one class index
+aspects); the table then costs 8 K bytes (K moves: 64 for the 8 neighbours) per class and weather entry and the grid one class index
 per cell (uint16 when there are at most 65,535 classes, else uint32), which stands in for the
 fuel, slope and aspect layers as the model's landscape layer.
 
 Nothing is quantised: float slope or aspect layers are classified by their exact values. When a
 landscape has more than `MAX_CLASSES` distinct triples among its flammable cells (a float layer
-straight from a DEM), the table would approach 8 floats per cell, so building refuses it with an
+straight from a DEM), the table would approach K floats per cell, so building refuses it with an
 error that says so and how to round the layers; it is never rounded silently.
 
 Nonflammable cells (`Landscape.nonflammable`: no fuel, codes 91-99) get the class `NO_CLASS`

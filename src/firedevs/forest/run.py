@@ -185,15 +185,14 @@ def _run(scenario: Scenario, form: Form, precision: TimePrecision, progress: Pro
     return result
 
 
-_warmed_up = False
+_warmed_up: set[Neighbourhood] = set()
 
 
-def warm_up() -> None:
-    """Compile the atomic form's inner loop once (numba caches it on disk), outside any measurement:
-    for both precisions, and for each kind of class index a landscape may give (one class as a
-    broadcast view; a uint16 or a uint32 index per cell)."""
-    global _warmed_up
-    if _warmed_up:
+def warm_up(neighbourhood: Neighbourhood = Neighbourhood.MOORE_8) -> None:
+    """Compile the atomic form's inner loop for ``neighbourhood`` once (numba caches it on disk), outside
+    any measurement: for both precisions, and for each kind of class index a landscape may give (one
+    class as a broadcast view; a uint16 or a uint32 index per cell)."""
+    if neighbourhood in _warmed_up:
         return
     tiny = Scenario(
         name="warm-up",
@@ -204,6 +203,7 @@ def warm_up() -> None:
         weather=(WeatherEntry(0.0, 1.0, 0.0), WeatherEntry(1.0, 2.0, 90.0)),
         ignitions=(Ignition(1, 1, 0.0),),
         report_times_s=(0.5,),
+        neighbourhood=neighbourhood,
     )
     patchy = dataclasses.replace(tiny, nonflammable=((0, 0),))  # a class index per cell
     for precision in TimePrecision:
@@ -218,14 +218,14 @@ def warm_up() -> None:
             reader.phases(0.5)
             simulator.run()
             reader.end_time(math.inf)
-    _warmed_up = True
+    _warmed_up.add(neighbourhood)
 
 
 def measure_model_bytes(scenario: Scenario, form: Form, precision: TimePrecision = TimePrecision.FLOAT64) -> int:
     """The model's own memory (bytes): the peak traced by tracemalloc while the model is built and
     simulated to its end, less what was traced before. One-off compilation is done beforehand;
     report-time maps and the result's arrays, which are the caller's, are not made."""
-    warm_up()
+    warm_up(scenario.neighbourhood)
     until = INFINITY if scenario.until_s is None else scenario.until_s
     tracemalloc.start()
     try:
@@ -252,7 +252,7 @@ def simulate(
     with the simulated time and the cells burned between slices of `PROGRESS_SLICE_STEPS` steps, when
     its ``due()`` says it would draw."""
     if form is Form.ATOMIC:
-        warm_up()
+        warm_up(scenario.neighbourhood)
     model_bytes = measure_model_bytes(scenario, form, precision) if measure_memory else None
     result = _run(scenario, form, precision, progress)
     if model_bytes is None:
