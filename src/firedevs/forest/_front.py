@@ -174,7 +174,7 @@ def _moves(n_moves):
 @njit(**_INLINE)
 def _cells_per_path(n_moves):
     """P of ``_move_table``, apart from the arrays so that it folds to a constant where compiled (read
-    from the same tuple as the arrays it did not, and without ``_path_open``'s early return for P = 0
+    from the same tuple as the arrays it did not, and without ``_open_target``'s early return for P = 0
     the empty loop was not removed either: each cost the 8-neighbour loops 5 to 6 %, measured)."""
     if n_moves == 8:
         return _PATH_8
@@ -184,17 +184,22 @@ def _cells_per_path(n_moves):
 
 
 @njit(**_INLINE)
-def _path_open(row, col, i, n_moves, cols, phase):
-    """Whether no cell that the segment of move ``i`` from (row, col) crosses is nonflammable (the
-    move-path rule, ``spread.move_paths``); the move's end must be inside the grid."""
+def _open_target(row, col, i, rows, cols, n_moves, phase):
+    """The cell that move ``i`` from (row, col) lands on, or -1 when the move is closed: its end outside
+    the grid, or a nonflammable cell among those its segment crosses (the move-path rule,
+    ``spread.move_paths``). The one place every loop over a cell's moves asks it."""
+    d_row, d_col, path_row, path_col = _moves(n_moves)
+    r = row + d_row[i]
+    c = col + d_col[i]
+    if not (0 <= r < rows and 0 <= c < cols):
+        return -1
     per_move = _cells_per_path(n_moves)
     if per_move == 0:  # the 8 neighbours: this returns before any loop is compiled
-        return True
-    _, _, path_row, path_col = _moves(n_moves)
+        return r * cols + c
     for p in range(i * per_move, (i + 1) * per_move):
         if phase[(row + path_row[p]) * cols + col + path_col[p]] == NONFLAMMABLE:
-            return False
-    return True
+            return -1
+    return r * cols + c
 
 
 @njit(**_INLINE)
@@ -225,15 +230,12 @@ def _next(cell, k, t_ref, aux, t, strict, rows, cols, n_moves, phase, tables, ar
     col = cell - row * cols
     useful = np.inf
     last = -np.inf
-    d_row, d_col, _, _ = _moves(n_moves)
     for i in range(n_moves):
-        r = row + d_row[i]
-        c = col + d_col[i]
-        if 0 <= r < rows and 0 <= c < cols and _path_open(row, col, i, n_moves, cols, phase):
+        neighbour = _open_target(row, col, i, rows, cols, n_moves, phase)
+        if neighbour >= 0:
             dep = _departure(i, k, t_ref, aux, tables)
             if dep > last:
                 last = dep
-            neighbour = r * cols + c
             if ((dep > t or (not strict and dep == t)) and dep < np.inf and phase[neighbour] == UNBURNED
                     and _claim(neighbour, dep, arrival) and dep < useful):  # fmt: skip
                 useful = dep
@@ -329,7 +331,6 @@ def _run_events(t_limit, at_least_one, rows, cols, n_moves, arrival, phase, clas
     smoulder_capacity = smoulder[0].shape[0]
     # An event ignites at most one cell per move (each an entry of the heap or the list), and its
     # own cell may join the list.
-    d_row, d_col, _, _ = _moves(n_moves)
     room = n_moves
     sent = 0
     last_event = -np.inf
@@ -364,13 +365,11 @@ def _run_events(t_limit, at_least_one, rows, cols, n_moves, arrival, phase, clas
         useful = np.inf
         last = -np.inf
         for i in range(n_moves):
-            r = row + d_row[i]
-            c = col + d_col[i]
-            if 0 <= r < rows and 0 <= c < cols and _path_open(row, col, i, n_moves, cols, phase):
+            neighbour = _open_target(row, col, i, rows, cols, n_moves, phase)
+            if neighbour >= 0:
                 dep = _departure(i, k, t_ref, aux, tables)
                 if dep > last:
                     last = dep
-                neighbour = r * cols + c
                 if phase[neighbour] == UNBURNED:
                     if dep == t:
                         # New entries have keys >= t: the cell being run stays at the top.
@@ -423,11 +422,8 @@ def _keep_distances(e, t_change, packed, t_ref, aux, distances, rows, cols, n_mo
     row = cell // cols
     col = cell - row * cols
     done = 0
-    d_row, d_col, _, _ = _moves(n_moves)
     for i in range(n_moves):
-        r = row + d_row[i]
-        c = col + d_col[i]
-        if 0 <= r < rows and 0 <= c < cols and _path_open(row, col, i, n_moves, cols, phase):
+        if _open_target(row, col, i, rows, cols, n_moves, phase) >= 0:
             dep = _departure(i, k, t_ref, aux, old_tables)
             if dep <= t_change:  # gone at or before the change (the modular cell sends it first)
                 done |= 1 << i
@@ -490,11 +486,8 @@ def _sent_by(t, rows, cols, n_moves, phase, tables, s_tref, s_cell, s_aux, count
         row = cell // cols
         col = cell - row * cols
         sent = 0
-        d_row, d_col, _, _ = _moves(n_moves)
         for i in range(n_moves):
-            r = row + d_row[i]
-            c = col + d_col[i]
-            if not (0 <= r < rows and 0 <= c < cols and _path_open(row, col, i, n_moves, cols, phase)):
+            if _open_target(row, col, i, rows, cols, n_moves, phase) < 0:
                 sent += 1
             else:
                 dep = _departure(i, k, t_ref, aux, tables)
