@@ -47,11 +47,13 @@ burning neighbours, a heap position per cell.
 
 A departure is ``t_ref + distance / rate`` as in ``spread.py``, operation for operation: for a cell
 ignited under the weather in force, ``t_ref`` is its ignition and ``distance / rate`` the class's
-delay (the same float64 division); after a weather change (``change_rates``, spec eq. 5) each
-entry keeps, per direction, the distance still to go at the change (``aux_val``), or, for a
-message already gone, its departure (bit i set in ``aux_done``, an unsigned integer of at least K
-bits). Entries carry their own float64 ``t_ref``, so that storing arrival times in float32 rounds
-the output and never the fire.
+delay (the same float64 division); after a weather change (``change_rates``, spec eq. 5) ``t_ref``
+is the change's time and each cell burning then keeps a row of the distances still to go per
+direction (``aux_val``), or, for a message already gone, its departure (bit i set in ``aux_done``, an
+unsigned integer of at least K bits). An entry is three 8-byte words: on the heap (key, ref, cell and
+class), on the smouldering list (last departure, ref, cell and class), ``ref`` being the float64
+``t_ref`` or the row kept at the last change (``_kept_row``). Entries carry their own float64 times,
+so that storing arrival times in float32 rounds the output and never the fire.
 
 At 10^8 cells an ignition costs twice its time at 4 x 10^6 (cache misses on the per-cell arrays and
 the rates table): each event prefetches what the likely next one (the top's smallest child) reads.
@@ -148,17 +150,34 @@ def _prefetch(typingctx, array, index):
 
 
 @njit(**_INLINE)
-def _departure(i, k, t_ref, aux, tables):
-    """When the message of a cell of class ``k`` toward direction ``i`` leaves (spec eqs. 4 and 5)."""
-    distances, rates, aux_val, aux_done = tables
+def _departure(i, k, ref, tables):
+    """When the message of a cell of class ``k`` toward direction ``i`` leaves (spec eqs. 4 and 5), the
+    cell's entry holding ``ref`` (see ``_kept_row``)."""
+    distances, rates, aux_val, aux_done, t_change = tables
     rate = rates[k, i]
-    if aux < 0:
+    if ref >= 0.0:
         # The delay d_i / R_i (spec eq. 4) divided here rather than read from a table of the
         # quotients: the same float64 division, 64 bytes per site class fewer, no slower (measured).
-        return t_ref + distances[i] / rate if rate > 0.0 else np.inf
+        return ref + distances[i] / rate if rate > 0.0 else np.inf
+    aux = _kept_row(ref)
     if aux_done[aux] >> i & 1:
         return aux_val[aux, i]
-    return t_ref + aux_val[aux, i] / rate if rate > 0.0 else np.inf
+    return t_change + aux_val[aux, i] / rate if rate > 0.0 else np.inf
+
+
+@njit(**_INLINE)
+def _kept_row(ref):
+    """The row of the kept distances of an entry whose ``ref`` is negative, -1 - row. An entry's ``ref``
+    is either its cell's t_ref, a time >= 0 (``CellSpaceState.ignite`` checks it), or, for a cell
+    burning at the last weather change, whose t_ref is that change's time, -1 - its row there: one
+    float64 for both (exact for any row below 2^53), so that an entry holds no separate row."""
+    return np.int64(-1.0 - ref)
+
+
+@njit(**_INLINE)
+def _kept_ref(row):
+    """The ``ref`` of an entry kept at row ``row`` of a weather change (``_kept_row``)."""
+    return -1.0 - row
 
 
 @njit(**_INLINE)
@@ -223,7 +242,7 @@ def _claim(neighbour, dep, arrival):
 
 
 @njit(**_INLINE)
-def _next(cell, k, t_ref, aux, t, strict, rows, cols, n_moves, phase, tables, arrival):
+def _next(cell, k, ref, t, strict, rows, cols, n_moves, phase, tables, arrival):
     """(earliest departure after ``t``, or at ``t`` unless ``strict``, toward an unburned neighbour
     (inf if none), last departure of all (-inf if the cell has no open move)) of ``cell``, of class ``k``."""
     row = cell // cols
@@ -233,7 +252,7 @@ def _next(cell, k, t_ref, aux, t, strict, rows, cols, n_moves, phase, tables, ar
     for i in range(n_moves):
         neighbour = _open_target(row, col, i, rows, cols, n_moves, phase)
         if neighbour >= 0:
-            dep = _departure(i, k, t_ref, aux, tables)
+            dep = _departure(i, k, ref, tables)
             if dep > last:
                 last = dep
             if ((dep > t or (not strict and dep == t)) and dep < np.inf and phase[neighbour] == UNBURNED
@@ -244,21 +263,21 @@ def _next(cell, k, t_ref, aux, t, strict, rows, cols, n_moves, phase, tables, ar
 
 @njit(**_INLINE)
 def _sift_up(pos, heap):
-    h_key, h_tref, h_cell, h_aux = heap
-    key, tref, cell, aux = h_key[pos], h_tref[pos], h_cell[pos], h_aux[pos]
+    h_key, h_ref, h_cell = heap
+    key, ref, cell = h_key[pos], h_ref[pos], h_cell[pos]
     while pos > 0:
         parent = (pos - 1) >> 2
         if h_key[parent] <= key:
             break
-        h_key[pos], h_tref[pos], h_cell[pos], h_aux[pos] = h_key[parent], h_tref[parent], h_cell[parent], h_aux[parent]
+        h_key[pos], h_ref[pos], h_cell[pos] = h_key[parent], h_ref[parent], h_cell[parent]
         pos = parent
-    h_key[pos], h_tref[pos], h_cell[pos], h_aux[pos] = key, tref, cell, aux
+    h_key[pos], h_ref[pos], h_cell[pos] = key, ref, cell
 
 
 @njit(**_INLINE)
 def _sift_down(pos, size, heap):
-    h_key, h_tref, h_cell, h_aux = heap
-    key, tref, cell, aux = h_key[pos], h_tref[pos], h_cell[pos], h_aux[pos]
+    h_key, h_ref, h_cell = heap
+    key, ref, cell = h_key[pos], h_ref[pos], h_cell[pos]
     while True:
         first = 4 * pos + 1
         if first >= size:
@@ -271,9 +290,9 @@ def _sift_down(pos, size, heap):
                 child = other
         if best >= key:
             break
-        h_key[pos], h_tref[pos], h_cell[pos], h_aux[pos] = best, h_tref[child], h_cell[child], h_aux[child]
+        h_key[pos], h_ref[pos], h_cell[pos] = best, h_ref[child], h_cell[child]
         pos = child
-    h_key[pos], h_tref[pos], h_cell[pos], h_aux[pos] = key, tref, cell, aux
+    h_key[pos], h_ref[pos], h_cell[pos] = key, ref, cell
 
 
 @njit(**_INLINE)
@@ -284,17 +303,17 @@ def _count_burning(counters):
 
 
 @njit(**_INLINE)
-def _place(cell, k, t_ref, aux, useful, last, t, phase, heap, smoulder, counters):
+def _place(cell, k, ref, useful, last, t, phase, heap, smoulder, counters):
     """A cell not on the heap goes where its next event says: the heap, the smouldering list, or Ash."""
     packed = cell | np.int64(k) << _CLASS_SHIFT
     if useful < np.inf:
         size = counters[SIZE]
-        heap[0][size], heap[1][size], heap[2][size], heap[3][size] = useful, t_ref, packed, aux
+        heap[0][size], heap[1][size], heap[2][size] = useful, ref, packed
         _sift_up(size, heap)
         counters[SIZE] = size + 1
     elif last > t:
         n = counters[SMOULDERING]
-        smoulder[0][n], smoulder[1][n], smoulder[2][n], smoulder[3][n] = last, t_ref, packed, aux
+        smoulder[0][n], smoulder[1][n], smoulder[2][n] = last, ref, packed
         counters[SMOULDERING] = n + 1
     else:
         phase[cell] = ASH  # every message gone (or a cell with no neighbour): nothing left to send
@@ -303,15 +322,15 @@ def _place(cell, k, t_ref, aux, useful, last, t, phase, heap, smoulder, counters
 
 @njit(**_INLINE)
 def ignite(cell, t, rows, cols, n_moves, arrival, phase, classes, tables, heap, smoulder, counters):
-    """Ignite ``cell`` at ``t`` if it is unburned (the heap and the list must have room for one entry)."""
+    """Ignite ``cell`` at ``t`` (>= 0) if it is unburned (the heap and the list must have room for one entry)."""
     if phase[cell] != UNBURNED:
         return
     arrival[cell] = t
     counters[IGNITED] += 1
     phase[cell] = BURNING
     k = classes[cell]
-    useful, last = _next(cell, k, t, -1, t, False, rows, cols, n_moves, phase, tables, arrival)
-    _place(cell, k, t, -1, useful, last, t, phase, heap, smoulder, counters)
+    useful, last = _next(cell, k, t, t, False, rows, cols, n_moves, phase, tables, arrival)
+    _place(cell, k, t, useful, last, t, phase, heap, smoulder, counters)
 
 
 @njit(**_INLINE)
@@ -326,7 +345,7 @@ def _run_events(t_limit, at_least_one, rows, cols, n_moves, arrival, phase, clas
     """Run every event before ``t_limit`` (and, with ``at_least_one``, the next one whatever its
     time). ``result`` gets [events run, time of the last]. Returns DONE, or NEED_ROOM when the heap
     or the smouldering list might overflow."""
-    h_key, h_tref, h_cell, h_aux = heap
+    h_key, h_ref, h_cell = heap
     heap_capacity = h_key.shape[0]
     smoulder_capacity = smoulder[0].shape[0]
     # An event ignites at most one cell per move (each an entry of the heap or the list), and its
@@ -342,7 +361,7 @@ def _run_events(t_limit, at_least_one, rows, cols, n_moves, arrival, phase, clas
             result[0] = sent
             result[1] = last_event
             return NEED_ROOM
-        packed, t_ref, aux = h_cell[0], h_tref[0], h_aux[0]
+        packed, ref = h_cell[0], h_ref[0]
         cell = packed & _CELL_MASK
         k = packed >> _CLASS_SHIFT
         # The smallest child of the top is likely the next event: fetch what it will read while this
@@ -367,7 +386,7 @@ def _run_events(t_limit, at_least_one, rows, cols, n_moves, arrival, phase, clas
         for i in range(n_moves):
             neighbour = _open_target(row, col, i, rows, cols, n_moves, phase)
             if neighbour >= 0:
-                dep = _departure(i, k, t_ref, aux, tables)
+                dep = _departure(i, k, ref, tables)
                 if dep > last:
                     last = dep
                 if phase[neighbour] == UNBURNED:
@@ -382,10 +401,10 @@ def _run_events(t_limit, at_least_one, rows, cols, n_moves, arrival, phase, clas
             _sift_down(0, counters[SIZE], heap)
         else:
             size = counters[SIZE] - 1
-            h_key[0], h_tref[0], h_cell[0], h_aux[0] = h_key[size], h_tref[size], h_cell[size], h_aux[size]
+            h_key[0], h_ref[0], h_cell[0] = h_key[size], h_ref[size], h_cell[size]
             counters[SIZE] = size
             _sift_down(0, size, heap)
-            _place(cell, k, t_ref, aux, useful, last, t, phase, heap, smoulder, counters)
+            _place(cell, k, ref, useful, last, t, phase, heap, smoulder, counters)
         sent += 1
         last_event = t
     result[0] = sent
@@ -397,7 +416,7 @@ def _run_events(t_limit, at_least_one, rows, cols, n_moves, arrival, phase, clas
 def settle(t, phase, smoulder, counters, marks):
     """Smouldering cells whose last message has left by ``t`` turn to Ash; ``marks[0]`` keeps the
     latest such time (a transition of the model)."""
-    s_last, s_tref, s_cell, s_aux = smoulder
+    s_last, s_ref, s_cell = smoulder
     n = counters[SMOULDERING]
     j = 0
     while j < n:
@@ -406,14 +425,14 @@ def settle(t, phase, smoulder, counters, marks):
             if s_last[j] > marks[0]:
                 marks[0] = s_last[j]
             n -= 1
-            s_last[j], s_tref[j], s_cell[j], s_aux[j] = s_last[n], s_tref[n], s_cell[n], s_aux[n]
+            s_last[j], s_ref[j], s_cell[j] = s_last[n], s_ref[n], s_cell[n]
         else:
             j += 1
     counters[SMOULDERING] = n
 
 
 @njit(**_INLINE)
-def _keep_distances(e, t_change, packed, t_ref, aux, distances, rows, cols, n_moves, phase, old_tables, new_val,
+def _keep_distances(e, t_change, packed, ref, distances, rows, cols, n_moves, phase, old_tables, new_val,
                     new_done):  # fmt: skip
     """Row ``e`` of the new distances of an entry at a weather change (spec eq. 5)."""
     old_rates, old_val = old_tables[1], old_tables[2]
@@ -421,15 +440,16 @@ def _keep_distances(e, t_change, packed, t_ref, aux, distances, rows, cols, n_mo
     k = packed >> _CLASS_SHIFT
     row = cell // cols
     col = cell - row * cols
+    t_ref = ref if ref >= 0.0 else old_tables[4]
     done = 0
     for i in range(n_moves):
         if _open_target(row, col, i, rows, cols, n_moves, phase) >= 0:
-            dep = _departure(i, k, t_ref, aux, old_tables)
+            dep = _departure(i, k, ref, old_tables)
             if dep <= t_change:  # gone at or before the change (the modular cell sends it first)
                 done |= 1 << i
                 new_val[e, i] = dep
             else:
-                dist = distances[i] if aux < 0 else old_val[aux, i]
+                dist = distances[i] if ref >= 0.0 else old_val[_kept_row(ref), i]
                 left = dist - old_rates[k, i] * (t_change - t_ref)
                 new_val[e, i] = left if left > 0.0 else 0.0
     new_done[e] = done
@@ -438,20 +458,21 @@ def _keep_distances(e, t_change, packed, t_ref, aux, distances, rows, cols, n_mo
 @njit(**_INLINE)
 def _change_rates(t_change, distances, old_tables, new_tables, rows, cols, n_moves, arrival, phase, heap, smoulder,
                   new_heap, new_smoulder, cells, counters, marks):  # fmt: skip
-    """A weather change at ``t_change``: each message not yet gone keeps the distance still to go
-    (spec eq. 5) and goes on at the new rate. Every burning cell (heap and smouldering list, whose
-    cells ``cells`` has room for) gets row e of the new tables' distances and is placed anew in
-    ``new_heap`` and ``new_smoulder``; the counters then describe those."""
+    """A weather change at ``t_change`` (``new_tables[4]``): each message not yet gone keeps the distance
+    still to go (spec eq. 5) and goes on at the new rate. Every burning cell (heap and smouldering list,
+    whose cells ``cells`` has room for) gets row e of the new tables' distances and is placed anew in
+    ``new_heap`` and ``new_smoulder`` (which may be ``heap`` and ``smoulder`` themselves: every entry is
+    read before any is placed); the counters then describe those."""
     new_val, new_done = new_tables[2], new_tables[3]
     e = 0
     for j in range(counters[SIZE]):
-        _keep_distances(e, t_change, heap[2][j], heap[1][j], heap[3][j], distances, rows, cols, n_moves, phase,
-                        old_tables, new_val, new_done)  # fmt: skip
+        _keep_distances(e, t_change, heap[2][j], heap[1][j], distances, rows, cols, n_moves, phase, old_tables,
+                        new_val, new_done)  # fmt: skip
         cells[e] = heap[2][j]
         e += 1
     for j in range(counters[SMOULDERING]):
-        _keep_distances(e, t_change, smoulder[2][j], smoulder[1][j], smoulder[3][j], distances, rows, cols, n_moves,
-                        phase, old_tables, new_val, new_done)  # fmt: skip
+        _keep_distances(e, t_change, smoulder[2][j], smoulder[1][j], distances, rows, cols, n_moves, phase,
+                        old_tables, new_val, new_done)  # fmt: skip
         cells[e] = smoulder[2][j]
         e += 1
     counters[SIZE] = 0
@@ -471,16 +492,17 @@ def _change_rates(t_change, distances, old_tables, new_tables, rows, cols, n_mov
     for j in range(e):
         cell = cells[j] & _CELL_MASK
         k = cells[j] >> _CLASS_SHIFT
-        useful, last = _next(cell, k, t_change, j, t_change, False, rows, cols, n_moves, phase, new_tables, arrival)
+        ref = _kept_ref(j)
+        useful, last = _next(cell, k, ref, t_change, False, rows, cols, n_moves, phase, new_tables, arrival)
         if useful == np.inf and last <= t_change and last > marks[0]:
             marks[0] = last  # its last message left at the change: Ash then
-        _place(cell, k, t_change, j, useful, last, t_change, phase, new_heap, new_smoulder, counters)
+        _place(cell, k, ref, useful, last, t_change, phase, new_heap, new_smoulder, counters)
 
 
 @njit(**_INLINE)
-def _sent_by(t, rows, cols, n_moves, phase, tables, s_tref, s_cell, s_aux, count, out_cells, out_sent, e, latest):
+def _sent_by(t, rows, cols, n_moves, phase, tables, s_ref, s_cell, count, out_cells, out_sent, e, latest):
     for j in range(count):
-        t_ref, packed, aux = s_tref[j], s_cell[j], s_aux[j]
+        ref, packed = s_ref[j], s_cell[j]
         cell = packed & _CELL_MASK
         k = packed >> _CLASS_SHIFT
         row = cell // cols
@@ -490,7 +512,7 @@ def _sent_by(t, rows, cols, n_moves, phase, tables, s_tref, s_cell, s_aux, count
             if _open_target(row, col, i, rows, cols, n_moves, phase) < 0:
                 sent += 1
             else:
-                dep = _departure(i, k, t_ref, aux, tables)
+                dep = _departure(i, k, ref, tables)
                 if dep <= t and dep < np.inf:  # a message that never leaves is not sent, even at t = inf
                     sent += 1
                     if dep > latest:
@@ -507,10 +529,10 @@ def _messages_sent(t, rows, cols, n_moves, phase, tables, heap, smoulder, counte
     ``t``, a message to outside the grid or along a closed move counting as sent (as in the modular
     form). Returns the time the last of them left (-inf if none): the skipped messages are
     transitions of the modular form too."""
-    e, latest = _sent_by(t, rows, cols, n_moves, phase, tables, heap[1], heap[2], heap[3], counters[SIZE], out_cells,
+    e, latest = _sent_by(t, rows, cols, n_moves, phase, tables, heap[1], heap[2], counters[SIZE], out_cells,
                          out_sent, 0, -np.inf)  # fmt: skip
-    e, latest = _sent_by(t, rows, cols, n_moves, phase, tables, smoulder[1], smoulder[2], smoulder[3],
-                         counters[SMOULDERING], out_cells, out_sent, e, latest)  # fmt: skip
+    e, latest = _sent_by(t, rows, cols, n_moves, phase, tables, smoulder[1], smoulder[2], counters[SMOULDERING],
+                         out_cells, out_sent, e, latest)  # fmt: skip
     return latest
 
 

@@ -57,10 +57,10 @@ class CellSpaceState:
         count = max(landscape_rates.class_count, 1)
         self.weather_index = -1
         moves = self.n_moves
-        # (the K move distances, rates, distances kept at the last change, their done bits): no spread
-        # until the Rothermel model's first table comes.
+        # (the K move distances, rates, distances kept at the last change, their done bits, the time
+        # of that change): no spread until the Rothermel model's first table comes.
         self.tables = (landscape_rates.distances_m, np.zeros((count, moves)), np.zeros((0, moves)),
-                       np.zeros(0, _done_bits(moves)))  # fmt: skip
+                       np.zeros(0, _done_bits(moves)), 0.0)  # fmt: skip
         # Per cell: its arrival time once ignited; while unburned, the earliest message known to be on
         # its way to it (``_front._claim``), or NaN.
         self.times = np.full(rows * cols, np.nan, dtype=np.dtype(precision.value))
@@ -70,10 +70,9 @@ class CellSpaceState:
         self.marks = np.full(1, -math.inf)  # latest time a smouldering cell turned to Ash
         self.result = np.zeros(2)
         self.clock = 0.0
-        # The front grows with the fire's perimeter, not its area.
-        capacity = 2 * (rows + cols) + 16
-        self.heap = _entries(capacity)
-        self.smoulder = _entries(capacity)
+        # The front grows with the fire's perimeter, not its area: start small and grow on demand.
+        self.heap = _entries(_INITIAL_ENTRIES * moves)
+        self.smoulder = _entries(_INITIAL_ENTRIES * moves)
 
     @property
     def arrival(self) -> np.ndarray:
@@ -93,14 +92,27 @@ class CellSpaceState:
         return int(self.counters[_front.SIZE] + self.counters[_front.SMOULDERING])
 
     def make_room(self, time_s: float) -> None:
-        """Settle the smouldering cells up to ``time_s`` (a time the run has reached), then double
-        whichever of the heap and the list is more than half full."""
+        """Settle the smouldering cells up to ``time_s`` (a time the run has reached), then grow the
+        heap if it has no room for an event, and the list if it is more than 4/5 full: a settled list
+        then has a fifth of its capacity to fill before it is settled again (settling reads each entry
+        once, so this costs a few reads per entry added)."""
         self.settle(time_s)
         room = self.n_moves  # as run_events checks: an event adds at most K entries, and its own cell
-        if 2 * (self.counters[_front.SIZE] + room) > self.heap[0].shape[0]:
-            self.heap = _grown(self.heap)
-        if 2 * (self.counters[_front.SMOULDERING] + room + 1) > self.smoulder[0].shape[0]:
-            self.smoulder = _grown(self.smoulder)
+        while self.counters[_front.SIZE] + room > self.heap[0].shape[0]:
+            self._grow("heap", _GROWTH * self.heap[0].shape[0])
+        while 5 * (self.counters[_front.SMOULDERING] + room + 1) > 4 * self.smoulder[0].shape[0]:
+            self._grow("smoulder", _GROWTH * self.smoulder[0].shape[0])
+
+    def _grow(self, which: str, capacity: float) -> None:
+        """Copy the entries of ``which`` (``heap`` or ``smoulder``) into arrays of ``capacity``, one array
+        at a time, each old one freed once copied, so that growing never holds two copies of all."""
+        arrays = list(getattr(self, which))
+        setattr(self, which, ())
+        for i, old in enumerate(arrays):
+            new = np.empty(math.ceil(capacity), dtype=old.dtype)
+            new[: old.shape[0]] = old
+            arrays[i] = new
+        setattr(self, which, tuple(arrays))
 
     def settle(self, time_s: float) -> None:
         _front.settle(time_s, self.phase, self.smoulder, self.counters, self.marks)
@@ -110,6 +122,8 @@ class CellSpaceState:
         return float(self.heap[0][0]) if self.size else math.inf
 
     def ignite(self, cell: int, time_s: float) -> None:
+        if not time_s >= 0.0:  # an entry's ref holds a time >= 0 or a kept row (_front._kept_row)
+            raise InvalidInputError(f"ignition time: the atomic form's times start at 0 s, got {time_s!r}")
         if self.size + 1 > self.heap[0].shape[0] or self.counters[_front.SMOULDERING] + 1 > self.smoulder[0].shape[0]:
             self.make_room(-math.inf)
         self.front.ignite_cell(cell, time_s, self.rows, self.cols, self.times, self.phase, self.classes,
@@ -140,13 +154,16 @@ class CellSpaceState:
         else:
             rates = self.tables[1]
         moves = self.n_moves
-        new_tables = (table.distances_m, rates, np.empty((burning, moves)), np.zeros(burning, _done_bits(moves)))
-        capacity = max(self.heap[0].shape[0], self.smoulder[0].shape[0], burning + 16)
-        heap, smoulder = _entries(capacity), _entries(capacity)
+        new_tables = (table.distances_m, rates, np.empty((burning, moves)), np.zeros(burning, _done_bits(moves)),
+                      float(time_s))  # fmt: skip
+        # Every burning cell is placed anew, on the heap or the list, in the same arrays.
+        for which in ("heap", "smoulder"):
+            if getattr(self, which)[0].shape[0] < burning:
+                self._grow(which, burning)
         self.front.change_rates(time_s, table.distances_m, self.tables, new_tables, self.rows, self.cols, self.times,
-                                self.phase, self.heap, self.smoulder, heap, smoulder, np.empty(burning, np.int64),
-                                self.counters, self.marks)  # fmt: skip
-        self.tables, self.heap, self.smoulder = new_tables, heap, smoulder
+                                self.phase, self.heap, self.smoulder, self.heap, self.smoulder,
+                                np.empty(burning, np.int64), self.counters, self.marks)  # fmt: skip
+        self.tables = new_tables
         self.weather_index = weather_index
 
     def messages_sent(self, time_s: float) -> tuple[np.ndarray, np.ndarray, float]:
@@ -177,7 +194,7 @@ class CellSpaceState:
         distances kept at a weather change). Not the class index (the landscape's layer as the
         model reads it) nor the rates, a view of the landscape's table, which the Rothermel model
         holds; the front divides each distance by its rate when it needs a departure."""
-        arrays = [self.times, self.phase, *self.tables[2:], *self.heap, *self.smoulder, self.counters, self.marks]
+        arrays = [self.times, self.phase, *self.tables[2:4], *self.heap, *self.smoulder, self.counters, self.marks]
         return sum(array.nbytes for array in arrays if array.base is None)
 
 
@@ -189,20 +206,15 @@ def _done_bits(moves: int) -> type[np.unsignedinteger]:
     raise InvalidInputError(f"the atomic form's front holds at most 32 moves per cell, got {moves}")
 
 
-def _entries(capacity: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Arrays of front entries: (key or last departure, t_ref, cell, row of kept distances or -1)."""
-    return (np.full(capacity, np.inf), np.zeros(capacity), np.zeros(capacity, np.int64),
-            np.zeros(capacity, np.int64))  # fmt: skip
+#: Entries of the heap and of the list at first, per move, and the factor by which each grows when full.
+_INITIAL_ENTRIES = 4
+_GROWTH = 1.25
 
 
-def _grown(entries: tuple[np.ndarray, ...]) -> tuple[np.ndarray, ...]:
-    """The same entries in arrays of twice the capacity, copied one array at a time."""
-    grown = []
-    for old in entries:
-        new = np.full(2 * old.shape[0], np.inf) if not grown else np.zeros(2 * old.shape[0], dtype=old.dtype)
-        new[: old.shape[0]] = old
-        grown.append(new)
-    return tuple(grown)  # type: ignore[return-value]
+def _entries(capacity: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Arrays of front entries (``_front``): key or last departure, ref, cell and class. Only the first
+    entries (the counters say how many) are ever read."""
+    return np.empty(capacity), np.empty(capacity), np.empty(capacity, np.int64)
 
 
 class ForestCellSpaceAtomic(Atomic):
