@@ -576,6 +576,7 @@ def test_run_and_compare_with_a_larger_neighbourhood(tiny: Path, tmp_path: Path,
 
     out = tmp_path / "out"
     assert main(["run", str(tiny), "--neighbourhood", str(count), "--out", str(out), "--quiet"]) == 0
+    assert f"20 x 20 cells of 1 m, {count} neighbours" in capsys.readouterr().out  # the table says so too
     ran = load_scenario(out / "scenario.toml")
     assert ran.neighbourhood == count
     with rasterio.open(out / "arrival_time.tif") as raster:

@@ -16,7 +16,7 @@ import rasterio
 from PIL import Image
 
 from firedevs.errors import FiredevsError, InvalidInputError, ScenarioError
-from firedevs.fire import FuelMoisture, surface_fire
+from firedevs.fire import FuelMoisture, Neighbourhood, surface_fire
 from firedevs.forest import outputs
 from firedevs.forest.outputs import (
     PHASE_COLOURS,
@@ -255,9 +255,16 @@ def test_map_file_names() -> None:
 
 def test_table() -> None:
     table = format_table(result())
-    assert "hand-made, atomic form: 3 x 4 cells of 2 m" in table
+    assert "hand-made, atomic form: 3 x 4 cells of 2 m, 8 neighbours" in table
     assert f"{5 * CELL_HA:.4f}" in table and f"{7 * CELL_HA:.4f}" in table
     assert "75 s" in table and "10 of 12" in table and "123.4 MiB" in table and "10.0 bytes per cell" in table
+
+
+@pytest.mark.parametrize("neighbourhood", list(Neighbourhood))
+def test_table_names_the_neighbourhood(neighbourhood: Neighbourhood) -> None:
+    """The table says which neighbourhood the run used (as `compare` and scenario.toml do), not always 8."""
+    ran = result(scenario=dataclasses.replace(scenario(), neighbourhood=neighbourhood))
+    assert format_table(ran).splitlines()[0].endswith(f"cells of 2 m, {int(neighbourhood)} neighbours")
 
 
 # --- All or nothing --------------------------------------------------------------------------------------

@@ -402,11 +402,12 @@ _WRITERS: tuple[Callable[[FireResult, Path], str], ...] = (
 
 
 def format_table(result: FireResult) -> str:
-    """The short report of a run: burned area at each report time, end time, cells ignited, time, memory."""
+    """The short report of a run: its grid and neighbourhood, burned area at each report time, end time, cells
+    ignited, time, memory."""
     scenario, grid = result.scenario, result.scenario.grid
     lines = [
         f"scenario {scenario.name}, {result.form.value} form: "
-        f"{grid.rows} x {grid.cols} cells of {grid.cell_size_m:g} m",
+        f"{grid.rows} x {grid.cols} cells of {grid.cell_size_m:g} m, {int(scenario.neighbourhood)} neighbours",
         "",
         f"{'time (s)':>12}  {'burned (ha)':>12}",
     ]
