@@ -11,6 +11,7 @@ from firedevs.fire import (
     COMPASS,
     COMPASS_BEARINGS_DEG,
     NEIGHBOUR_OFFSETS,
+    FireInputError,
     Neighbourhood,
     OutOfRangeError,
     eccentricity,
@@ -21,6 +22,7 @@ from firedevs.fire import (
     neighbour_distances_m,
     neighbour_offsets,
     neighbour_rates,
+    neighbourhood_of,
     opposite_directions,
     spread_rate_at_angle,
 )
@@ -148,6 +150,22 @@ def test_neighbourhood_moves_by_their_geometry(neighbourhood: Neighbourhood) -> 
         assert bearing == pytest.approx(np.degrees(np.angle(z)) % 360.0, abs=1e-12)  # rounding of the angle only
     back = opposite_directions(neighbourhood)
     assert all(offsets[back[i]] == (-r, -c) for i, (r, c) in enumerate(offsets))
+
+
+@pytest.mark.parametrize("count", [8, 16, 24])
+def test_a_neighbourhood_from_its_count(count: int) -> None:
+    member = neighbourhood_of(count)
+    assert member is Neighbourhood(count) and neighbourhood_of(member) is member
+
+
+@pytest.mark.parametrize("value", [12, 0, -8, 16.0, "16", True, None])
+def test_a_bad_neighbourhood_names_itself_and_the_counts(value: object) -> None:
+    """Not only counts outside {8, 16, 24}: a float or a text equal to a count is refused too (16.0 == 16 in
+    Python, so a check by value alone would take it)."""
+    with pytest.raises(FireInputError, match=r"^neighbourhood: must be one of 8, 16, 24 \(the cells a burning cell "
+                                             r"spreads to\), got ") as raised:  # fmt: skip
+        neighbourhood_of(value)
+    assert str(raised.value).endswith(f"got {value!r}") and raised.value.argument == "neighbourhood"
 
 
 def test_moore_neighbourhood_is_the_spec_decomposition_to_the_bit() -> None:

@@ -233,4 +233,5 @@ def test_bad_neighbourhood_exits_2(value: str, capsys: pytest.CaptureFixture[str
         main([*PAPER, "--neighbourhood", value])
     assert exit_info.value.code == 2
     err = capsys.readouterr().err
-    assert "--neighbourhood" in err and "choose 8, 16, 24" in err
+    assert "argument --neighbourhood: must be one of 8, 16, 24 (the cells a burning cell spreads to), got " in err
+    assert value in err.rsplit("got ", 1)[1]  # the value typed

@@ -518,7 +518,8 @@ def test_a_bad_neighbourhood_exits_2_before_anything(
         main([command[0], str(tiny), *command[1:], "--neighbourhood", value, *outputs])
     assert caught.value.code == 2
     err = capsys.readouterr().err
-    assert f"argument --neighbourhood: {value!r} is not a neighbourhood; choose 8, 16, 24" in err
+    assert "argument --neighbourhood: must be one of 8, 16, 24 (the cells a burning cell spreads to), got " in err
+    assert value in err.rsplit("got ", 1)[1]  # the value typed
     assert not out.exists()
 
 

@@ -22,6 +22,7 @@ from firedevs.fire import (
     neighbour_bearings_deg,
     neighbour_distances_m,
     neighbour_offsets,
+    neighbourhood_of,
     surface_fire,
 )
 from firedevs.fire.ellipse import neighbour_delays
@@ -58,12 +59,15 @@ class CommandInputError(FireInputError):
 
 
 def _neighbourhood(text: str) -> Neighbourhood:
-    counts = ", ".join(str(int(member)) for member in Neighbourhood)
+    """argparse's type of ``--neighbourhood``: the count typed, checked by `firedevs.fire.neighbourhood_of`."""
     try:
-        return Neighbourhood(int(text))
+        count: int | str = int(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a neighbourhood; choose {counts} (the cells a burning "
-                                         "cell spreads to)") from None  # fmt: skip
+        count = text  # not an integer ("moore", "8.0"): refused below like any other value
+    try:
+        return neighbourhood_of(count)
+    except FireInputError as error:
+        raise argparse.ArgumentTypeError(str(error).removeprefix(f"{error.argument}: ")) from None
 
 
 def add_neighbourhood_option(parser: argparse.ArgumentParser, default: Neighbourhood | None, what: str) -> None:

@@ -33,6 +33,7 @@ from firedevs.fire.ellipse import (
     neighbour_distances_m,
     neighbour_offsets,
     neighbour_rates,
+    neighbourhood_of,
     opposite_directions,
     spread_rate_at_angle,
 )
@@ -87,6 +88,7 @@ __all__ = [
     "neighbour_distances_m",
     "neighbour_offsets",
     "neighbour_rates",
+    "neighbourhood_of",
     "opposite_directions",
     "site_air",
     "solar_radiation_w_m2",

@@ -19,7 +19,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from firedevs import units
 from firedevs.fire._checks import checked
-from firedevs.fire.errors import OutOfRangeError
+from firedevs.fire.errors import FireInputError, OutOfRangeError
 
 Array = NDArray[np.float64]
 
@@ -35,6 +35,19 @@ class Neighbourhood(enum.IntEnum):
     MOORE_8 = 8
     KNIGHT_16 = 16
     SQUARE_24 = 24
+
+
+def neighbourhood_of(count: object) -> Neighbourhood:
+    """The `Neighbourhood` of ``count`` cells (8, 16 or 24), or ``count`` itself when it is a member; anything
+    else (12, 8.0, "16", True) raises `FireInputError` ("neighbourhood") naming it and the counts allowed."""
+    if isinstance(count, Neighbourhood):
+        return count
+    counts = tuple(int(member) for member in Neighbourhood)
+    # Only an int: 16.0 == 16 in Python, but a float (or a text) count is a mistake in a file.
+    if not isinstance(count, int) or count not in counts:
+        raise FireInputError("neighbourhood", f"must be one of {', '.join(map(str, counts))} (the cells a burning "
+                                              f"cell spreads to), got {count!r}")  # fmt: skip
+    return Neighbourhood(count)
 
 
 def _in_neighbourhood(d_row: int, d_col: int, neighbourhood: Neighbourhood) -> bool:

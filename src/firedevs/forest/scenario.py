@@ -34,6 +34,7 @@ from firedevs.fire import (
     WindHeight,
     WindLimit,
     get_fuel_model,
+    neighbourhood_of,
 )
 from firedevs.gis import NO_FUEL, GeoReference, Landscape, LandscapeSource, SlopeUnits, read_landscape, read_raster
 
@@ -349,14 +350,11 @@ def _landscape_grid(landscape: object, grid: object, fuel_model: object, terrain
 
 
 def _neighbourhood(where: str, value: object) -> Neighbourhood:
-    """A neighbourhood from its member or its count of cells (8, 16 or 24)."""
-    if isinstance(value, Neighbourhood):
-        return value
-    counts = tuple(int(member) for member in Neighbourhood)
-    if isinstance(value, bool) or not isinstance(value, int) or value not in counts:
-        _fail(where, f"must be one of {', '.join(map(str, counts))} (cells a burning cell spreads to), "
-                     f"got {_describe(value)}")  # fmt: skip
-    return Neighbourhood(value)
+    """A neighbourhood from its member or its count of cells (`firedevs.fire.neighbourhood_of`), at ``where``."""
+    try:
+        return neighbourhood_of(value)
+    except FireInputError as error:
+        _fail(where, _reason(error))
 
 
 def _check_spread_options(scenario: Scenario) -> None:
