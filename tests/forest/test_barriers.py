@@ -34,6 +34,7 @@ import rasterio
 import rasterio.features
 import shapely
 
+from firedevs.fire import Neighbourhood
 from firedevs.forest.run import simulate
 from firedevs.forest.scenario import Form, Scenario, load_scenario
 
@@ -41,7 +42,6 @@ from ..gis.rasters import CELL_M, ORIGIN_X, ORIGIN_Y, TRANSFORM, write_layers
 from ..gis.test_vectors import _write
 from .oracle import arrival_times
 
-NEIGHBOURHOODS = (8, 16, 24)
 # Lines across the grid in grid space (col, row), from the north-west towards the south-east: through the grid's
 # vertices (a supercover of whole diagonal squares) and a hair off them (cells meeting the line at corners).
 LINES = {
@@ -58,7 +58,7 @@ def _map(col: float, row: float) -> tuple[float, float]:
 
 def _cases(forms: list[tuple[Form, int]]) -> list:
     """(form, grid side, neighbourhood) for each form and neighbourhood."""
-    return [pytest.param(form, side, k, id=f"{form.value}-K{k}") for form, side in forms for k in NEIGHBOURHOODS]
+    return [pytest.param(form, side, k, id=f"{form.value}-K{int(k)}") for form, side in forms for k in Neighbourhood]
 
 
 def _side_of_line(line: tuple, rows: int, cols: int) -> np.ndarray:
@@ -68,7 +68,7 @@ def _side_of_line(line: tuple, rows: int, cols: int) -> np.ndarray:
     return np.sign((x1 - x0) * (row + 0.5 - y0) - (y1 - y0) * (col + 0.5 - x0))
 
 
-def _scenario_file(tmp_path: Path, side: int, line: tuple, neighbourhood: int, vector: str) -> Path:
+def _scenario_file(tmp_path: Path, side: int, line: tuple, neighbourhood: Neighbourhood, vector: str) -> Path:
     """A flat FM1 landscape of side x side cells of 30 m (GeoTIFFs), a wind from the south-west pushing the fire
     from the south-west corner onto the barrier line, the line as ``vector`` (.geojson or .shp)."""
     write_layers(tmp_path, np.ones((side, side), np.int16), slope=np.zeros((side, side), np.int16),
@@ -105,7 +105,7 @@ time_s = 0.0
 path = "{barrier.name}"
 
 [run]
-neighbourhood = {neighbourhood}
+neighbourhood = {int(neighbourhood)}
 """)
     return path
 
@@ -128,7 +128,7 @@ def assert_stopped_at_the_line(scenario: Scenario, line: tuple, arrival: np.ndar
 @pytest.mark.parametrize("vector", [".geojson", ".shp"])
 @pytest.mark.parametrize("line_name", LINES)
 @pytest.mark.parametrize(("form", "side", "neighbourhood"), _cases([(Form.ATOMIC, 40), (Form.COUPLED, 14)]))
-def test_a_diagonal_barrier_line_stops_the_fire(tmp_path: Path, form: Form, side: int, neighbourhood: int,
+def test_a_diagonal_barrier_line_stops_the_fire(tmp_path: Path, form: Form, side: int, neighbourhood: Neighbourhood,
                                                  line_name: str, vector: str) -> None:  # fmt: skip
     line = LINES[line_name](side)
     scenario = load_scenario(_scenario_file(tmp_path, side, line, neighbourhood, vector))
@@ -148,7 +148,7 @@ def test_a_cell_centre_barrier_leaks_with_8_neighbours(tmp_path: Path, form: For
 
     side = 14
     line = LINES["diagonal off vertices"](side)
-    scenario = load_scenario(_scenario_file(tmp_path, side, line, 8, ".geojson"))
+    scenario = load_scenario(_scenario_file(tmp_path, side, line, Neighbourhood.MOORE_8, ".geojson"))
     thin = rasterio.features.rasterize([shapely.LineString([_map(*p) for p in line])], out_shape=(side, side),
                                        transform=TRANSFORM).astype(bool)  # fmt: skip
     assert thin.sum() < len(scenario.nonflammable)
@@ -160,7 +160,7 @@ def test_a_cell_centre_barrier_leaks_with_8_neighbours(tmp_path: Path, form: For
 
 @pytest.mark.parametrize(("form", "side", "neighbourhood"), _cases([(Form.ATOMIC, 30), (Form.COUPLED, 30)]))
 def test_a_farsite_project_s_barrier_line_stops_the_fire(tmp_path: Path, form: Form, side: int,
-                                                         neighbourhood: int) -> None:  # fmt: skip
+                                                         neighbourhood: Neighbourhood) -> None:  # fmt: skip
     """The same through a FARSITE project (`farsite_scenario`, its ``--barrier`` shapefile) on its 20 x ``side``
     (30) grid, the winds turning through the afternoon: nothing burns on the far side of a diagonal line."""
     from firedevs.forest.farsite_project import farsite_scenario
