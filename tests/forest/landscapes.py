@@ -123,6 +123,17 @@ def landscape(
     )
 
 
+def weather_entries(*entries: tuple[float, float, float]) -> tuple[WeatherEntry, ...]:
+    """A scenario's weather from (time s, wind speed m/s, wind from deg) triples."""
+    return tuple(WeatherEntry(*entry) for entry in entries)
+
+
+def on_landscape(land: Landscape, weather: tuple[WeatherEntry, ...], ignitions: tuple[Ignition, ...],
+                 moisture: FuelMoisture = MOISTURE) -> Scenario:  # fmt: skip
+    """A scenario on ``land`` (its grid, fuel and terrain) with this weather, these ignitions and ``moisture``."""
+    return Scenario(name="oracle-landscape", moisture=moisture, weather=weather, ignitions=ignitions, landscape=land)
+
+
 def flammable_cells(land: Landscape) -> list[tuple[int, int]]:
     """The (row, col) of every cell that can burn."""
     return [(int(r), int(c)) for r, c in zip(*np.nonzero(~land.nonflammable()), strict=True)]

@@ -41,6 +41,7 @@ from firedevs.forest.scenario import Form, Scenario, load_scenario
 from ..gis.rasters import CELL_M, ORIGIN_X, ORIGIN_Y, TRANSFORM, write_layers
 from ..gis.test_vectors import _write
 from .oracle import arrival_times
+from .oracle_checks import RTOL  # the forms against the oracle: the same delays summed in another order
 
 # Lines across the grid in grid space (col, row), from the north-west towards the south-east: through the grid's
 # vertices (a supercover of whole diagonal squares) and a hair off them (cells meeting the line at corners).
@@ -48,8 +49,6 @@ LINES = {
     "diagonal through vertices": lambda side: ((0.0, 0.0), (float(side), float(side))),
     "diagonal off vertices": lambda side: ((0.0, 0.3), (side - 0.3, float(side))),
 }
-# Arrival times of the forms against the oracle: sums of the same delays in another order (test_oracle's RTOL).
-RTOL = 1e-9
 
 
 def _map(col: float, row: float) -> tuple[float, float]:

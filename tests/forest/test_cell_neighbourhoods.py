@@ -33,21 +33,18 @@ from firedevs.forest.cell import (
     SquareForestCell,
     move_port_name,
 )
-from firedevs.forest.scenario import Form, Grid, Ignition, Scenario, Terrain, WeatherEntry
+from firedevs.forest.scenario import Form, Grid, Ignition, Scenario, Terrain
 from firedevs.gis import NO_FUEL, Landscape, SlopeUnits
 from tests.forest import landscapes
+from tests.forest.landscapes import on_landscape, weather_entries
 from tests.forest.oracle import crossed_cells, moves
-from tests.forest.test_oracle import assert_heterogeneous, assert_matches_oracle, on_landscape
+from tests.forest.oracle_checks import assert_heterogeneous, assert_matches_oracle
 
 LARGER = pytest.mark.parametrize("neighbourhood", [Neighbourhood.KNIGHT_16, Neighbourhood.SQUARE_24],
                                  ids=lambda n: str(int(n)))  # fmt: skip
 EVERY = pytest.mark.parametrize("neighbourhood", list(Neighbourhood), ids=lambda n: str(int(n)))
 #: The 16 points of the compass, clockwise from north, 22.5 degrees apart.
 SIXTEEN_POINTS = ("N", "NNE", "NE", "ENE", "E", "ESE", "SE", "SSE", "S", "SSW", "SW", "WSW", "W", "WNW", "NW", "NNW")
-
-
-def _weather(*entries: tuple[float, float, float]) -> tuple[WeatherEntry, ...]:
-    return tuple(WeatherEntry(*entry) for entry in entries)
 
 
 def test_the_8_neighbourhood_keeps_the_spec_ports() -> None:
@@ -91,8 +88,8 @@ def _barred_landscape() -> Scenario:
     gap, and a lone cell."""
     nonflammable = tuple((4, c) for c in range(11) if c not in (7,)) + ((1, 2),)
     return Scenario(name="barred", grid=Grid(9, 11, 2.0), fuel_model=1, moisture=landscapes.MOISTURE,
-                    terrain=Terrain(0.0, 0.0), weather=_weather((0.0, 1.0, 30.0)), ignitions=(Ignition(7, 3, 0.0),),
-                    nonflammable=nonflammable)  # fmt: skip
+                    terrain=Terrain(0.0, 0.0), weather=weather_entries((0.0, 1.0, 30.0)),
+                    ignitions=(Ignition(7, 3, 0.0),), nonflammable=nonflammable)  # fmt: skip
 
 
 @EVERY
@@ -131,7 +128,7 @@ def test_diagonal_line_is_not_crossed(neighbourhood: Neighbourhood) -> None:
     side = 16
     line = tuple((r, r) for r in range(side)) + tuple((r, r + 1) for r in range(side - 1))
     scenario = Scenario(name="diagonal", grid=Grid(side, side, 1.0), fuel_model=3, moisture=landscapes.MOISTURE,
-                        terrain=Terrain(0.0, 0.0), weather=_weather((0.0, 4.0, 225.0), (20.0, 6.0, 200.0)),
+                        terrain=Terrain(0.0, 0.0), weather=weather_entries((0.0, 4.0, 225.0), (20.0, 6.0, 200.0)),
                         ignitions=(Ignition(12, 2, 0.0),), nonflammable=line, neighbourhood=neighbourhood)  # fmt: skip
     arrival = assert_matches_oracle(scenario, Form.COUPLED)
     row, col = np.mgrid[0:side, 0:side]
@@ -145,7 +142,7 @@ def test_patchwork_with_wind_shifts(neighbourhood: Neighbourhood) -> None:
     """A 20 x 22 patchwork of six fuels on a slope, the wind turning twice mid-fire."""
     land = landscapes.landscape(20, 22, 5.0, np.random.default_rng(16), codes=(1, 3, 8, 102, 145, 165), patches=9,
                                 max_slope_deg=30.0)  # fmt: skip
-    scenario = replace(on_landscape(land, _weather((0.0, 2.0, 0.0), (300.0, 5.0, 100.0), (700.0, 1.0, 250.0)),
+    scenario = replace(on_landscape(land, weather_entries((0.0, 2.0, 0.0), (300.0, 5.0, 100.0), (700.0, 1.0, 250.0)),
                                     (Ignition(10, 11, 0.0),)), neighbourhood=neighbourhood)  # fmt: skip
     assert_heterogeneous(scenario)
     arrival = assert_matches_oracle(scenario, Form.COUPLED)
@@ -168,7 +165,7 @@ def test_roads_holes_and_several_ignitions(neighbourhood: Neighbourhood) -> None
                      slope_units=SlopeUnits.DEGREES, cell_size_m=2.0)  # fmt: skip
     cells = landscapes.flammable_cells(land)
     ignitions = (Ignition(2, 3, 0.0), Ignition(*cells[-1], 60.0), Ignition(*cells[len(cells) // 2], 150.0))
-    scenario = replace(on_landscape(land, _weather((0.0, 3.0, 0.0), (100.0, 3.0, 180.0)), ignitions),
+    scenario = replace(on_landscape(land, weather_entries((0.0, 3.0, 0.0), (100.0, 3.0, 180.0)), ignitions),
                        neighbourhood=neighbourhood)  # fmt: skip
     assert_heterogeneous(scenario)
     arrival = assert_matches_oracle(scenario, Form.COUPLED)

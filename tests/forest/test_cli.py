@@ -584,7 +584,7 @@ def test_run_and_compare_with_a_larger_neighbourhood(tiny: Path, tmp_path: Path,
         arrival = raster.read(1)
     expected = arrival_times(ran)
     np.testing.assert_array_equal(np.isnan(arrival), np.isnan(expected))
-    # Sums of the same delays in another order (tests/forest/test_oracle.py's RTOL).
+    # Sums of the same delays in another order (tests/forest/oracle_checks.py's RTOL).
     np.testing.assert_allclose(arrival, expected, rtol=1e-9, atol=0.0)
     eight = arrival_times(dataclasses.replace(ran, neighbourhood=8))
     assert not np.allclose(arrival, eight, rtol=1e-3, equal_nan=True)  # K moves do change the fire

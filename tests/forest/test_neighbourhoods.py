@@ -32,8 +32,9 @@ from firedevs.forest.run import burning_phases, simulate
 from firedevs.forest.scenario import Form, Ignition, Scenario
 from tests.forest import landscapes
 from tests.forest.heterogeneous import heterogeneous_scenarios, patchwork_scenario
+from tests.forest.landscapes import on_landscape, weather_entries
+from tests.forest.oracle_checks import assert_matches_oracle
 from tests.forest.test_equivalence import assert_same_fire
-from tests.forest.test_oracle import _weather, assert_matches_oracle, on_landscape
 
 LARGER = (Neighbourhood.KNIGHT_16, Neighbourhood.SQUARE_24)
 
@@ -85,7 +86,7 @@ def test_the_generated_scenarios_draw_both_neighbourhoods_and_closed_moves() -> 
 @pytest.mark.parametrize("seed", [0, 1])
 def test_both_forms_agree_on_a_larger_patchwork(seed: int, neighbourhood: Neighbourhood) -> None:
     """A 24 x 24 patchwork with roads, slopes, three wind shifts and two ignitions: the forms, and the oracle."""
-    scenario = patchwork_scenario(seed, 24, 24, weather=_weather((0.0, 2.0, 45.0), (60.0, 5.0, 160.0),
+    scenario = patchwork_scenario(seed, 24, 24, weather=weather_entries((0.0, 2.0, 45.0), (60.0, 5.0, 160.0),
                                                                  (150.0, 1.0, 280.0), (260.0, 4.0, 10.0)),
                                   ignitions=(Ignition(12, 12, 0.0), Ignition(3, 20, 40.0)),
                                   report_times_s=(50.0, 200.0), neighbourhood=neighbourhood)  # fmt: skip
@@ -121,7 +122,7 @@ def test_the_front_is_exact_on_a_large_patchwork(neighbourhood: Neighbourhood) -
     cells = landscapes.flammable_cells(land)
     picks = [cells[k] for k in np.random.default_rng(2028).choice(len(cells), 3, replace=False)]
     ignitions = tuple(Ignition(r, c, t) for (r, c), t in zip(picks, (0.0, 1800.0, 5400.0), strict=True))
-    weather = _weather((0.0, 3.0, 270.0), (2400.0, 7.0, 300.0), (5000.0, 2.0, 30.0), (9000.0, 5.0, 180.0))
+    weather = weather_entries((0.0, 3.0, 270.0), (2400.0, 7.0, 300.0), (5000.0, 2.0, 30.0), (9000.0, 5.0, 180.0))
     scenario = dataclasses.replace(on_landscape(land, weather, ignitions), neighbourhood=neighbourhood)
     arrival = assert_matches_oracle(scenario, Form.ATOMIC)
     assert np.count_nonzero(~np.isnan(arrival)) > 5000
@@ -213,5 +214,5 @@ def test_farsite_flatland_per_neighbourhood(neighbourhood: Neighbourhood) -> Non
     if neighbourhood is Neighbourhood.SQUARE_24:
         sixteen = farsite_flatland.compare_run(flatland, *farsite_flatland.RUNS[1],
                                                DeadMoistureModel.FARSITE_NELSON_2000, Neighbourhood.KNIGHT_16)  # fmt: skip
-        # Equal up to the order of additions (test_oracle's RTOL).
+        # Equal up to the order of additions (tests/forest/oracle_checks.py's RTOL).
         np.testing.assert_allclose(runs[1].arrival_s, sixteen.arrival_s, rtol=1e-9)

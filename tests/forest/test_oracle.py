@@ -67,51 +67,15 @@ from hypothesis import Phase, given, settings
 from hypothesis import strategies as st
 
 from firedevs.fire import FuelMoisture, get_fuel_model, surface_fire
-from firedevs.forest.run import simulate
 from firedevs.forest.scenario import BUILTIN_SCENARIOS, Form, Grid, Ignition, Scenario, Terrain, WeatherEntry
 from firedevs.gis import NO_FUEL, Landscape, SlopeUnits
 from tests.forest import landscapes
+from tests.forest.landscapes import on_landscape, weather_entries
 from tests.forest.oracle import COMPASS_OFFSETS, arrival_times, rates_by_weather, travel_end_s
-
-# Each arrival is a sum of delays along a path, with the distance left at each weather change
-# (d - R (t_change - t_ref)) in between. The oracle adds the same real numbers in another order and,
-# where two paths tie to within rounding, may keep the other one: a few ulps per step, so at most
-# ~1e-14 relative over the ~100-step paths here (measured on the uniform cases: 0). A distance left
-# that is tiny when a message has nearly arrived is divided by the new rate, which can magnify its
-# rounding by the ratio of the rates (at most ~1e3 here): still below 1e-11. 1e-9 leaves two
-# orders of magnitude over that and is far below a real error (one delay too many or too few on a
-# path of n cells is ~1/n relative; a restarted distance at a weather change, ~1/n or more).
-RTOL = 1e-9
+from tests.forest.oracle_checks import RTOL, assert_changes_mid_fire, assert_heterogeneous, assert_matches_oracle
 
 MOISTURE = landscapes.MOISTURE
 FORMS = pytest.mark.parametrize("form", [Form.COUPLED, Form.ATOMIC], ids=lambda form: form.value)
-
-
-def assert_matches_oracle(scenario: Scenario, form: Form) -> np.ndarray:
-    """Run ``scenario`` in ``form``; its arrival times must be the oracle's. Returns them."""
-    arrival = simulate(scenario, form).arrival_time_s
-    expected = arrival_times(scenario)
-    reached, expected_reached = ~np.isnan(arrival), ~np.isnan(expected)
-    differ = np.count_nonzero(reached != expected_reached)
-    assert differ == 0, f"{differ} cells burn in one and not the other (model {reached.sum()}, oracle " \
-                        f"{expected_reached.sum()})"  # fmt: skip
-    wrong = ~np.isclose(arrival, expected, rtol=RTOL, atol=0.0) & expected_reached
-    worst = np.nanmax(np.abs(arrival - expected) / np.where(expected > 0, expected, 1.0), initial=0.0)
-    assert not wrong.any(), f"{wrong.sum()} of {expected_reached.sum()} cells differ (largest relative {worst:.3g})"
-    return arrival
-
-
-def assert_changes_mid_fire(arrival: np.ndarray, scenario: Scenario) -> None:
-    """Every weather change comes while the fire burns: some cells lit before it, some after."""
-    for weather in scenario.weather[1:]:
-        assert np.nanmin(arrival) < weather.time_s < np.nanmax(arrival), f"no fire across the change at {weather}"
-
-
-def assert_heterogeneous(scenario: Scenario) -> None:
-    """The landscape's cells do not all spread alike (else a uniform model could pass the test)."""
-    rates = rates_by_weather(scenario)[0]
-    burnable = ~scenario.cell_landscape().nonflammable()
-    assert len(np.unique(rates[burnable], axis=0)) > 1
 
 
 # --- The oracle's own arithmetic, by hand -------------------------------------------------------------
@@ -313,17 +277,14 @@ def test_calm_flat_fire_is_symmetric(fuel: int, form: Form) -> None:
     np.testing.assert_allclose(arrival[7, 7:] - centre, np.arange(8) * (arrival[7, 8] - centre), rtol=RTOL)
 
 
-def _weather(*entries: tuple[float, float, float]) -> tuple[WeatherEntry, ...]:
-    return tuple(WeatherEntry(*entry) for entry in entries)
-
-
 # Winds (time s, speed m/s, from deg) that turn and change speed while the fire burns, so that every
 # change finds messages part-way (checked by `assert_changes_mid_fire`).
 WIND_SHIFTS = {
-    "veer-and-strengthen": _weather((0.0, 1.0, 0.0), (60.0, 4.0, 90.0), (120.0, 2.0, 225.0), (200.0, 0.5, 300.0)),
-    "reversal": _weather((0.0, 6.0, 270.0), (40.0, 6.0, 90.0)),
-    "calm-then-gale": _weather((0.0, 0.0, 0.0), (50.0, 9.0, 200.0), (51.5, 3.0, 20.0), (120.0, 0.0, 0.0)),
-}
+    "veer-and-strengthen": weather_entries((0.0, 1.0, 0.0), (60.0, 4.0, 90.0), (120.0, 2.0, 225.0),
+                                           (200.0, 0.5, 300.0)),
+    "reversal": weather_entries((0.0, 6.0, 270.0), (40.0, 6.0, 90.0)),
+    "calm-then-gale": weather_entries((0.0, 0.0, 0.0), (50.0, 9.0, 200.0), (51.5, 3.0, 20.0), (120.0, 0.0, 0.0)),
+}  # fmt: skip
 
 
 @FORMS
@@ -341,7 +302,7 @@ def test_late_ignitions_under_wind_shifts(form: Form) -> None:
     wall = tuple((r, 15) for r in range(2, 26))
     scenario = replace(
         uniform(28, 30, fuel=3, cell_size_m=5.0, nonflammable=wall, ignition=(14, 5, 0.0)),
-        weather=_weather((0.0, 2.0, 270.0), (60.0, 5.0, 315.0), (140.0, 1.0, 180.0)),
+        weather=weather_entries((0.0, 2.0, 270.0), (60.0, 5.0, 315.0), (140.0, 1.0, 180.0)),
         ignitions=(Ignition(14, 5, 0.0), Ignition(20, 24, 75.0), Ignition(14, 9, 30.0)),
     )
     assert_changes_mid_fire(assert_matches_oracle(scenario, form), scenario)
@@ -349,7 +310,7 @@ def test_late_ignitions_under_wind_shifts(form: Form) -> None:
 
 @FORMS
 def test_paper_60_with_wind_shifts(form: Form) -> None:
-    scenario = replace(BUILTIN_SCENARIOS["paper-60"], weather=_weather((0.0, 1.0, 0.0), (150.0, 3.0, 60.0),
+    scenario = replace(BUILTIN_SCENARIOS["paper-60"], weather=weather_entries((0.0, 1.0, 0.0), (150.0, 3.0, 60.0),
                                                                          (400.0, 1.5, 160.0)))  # fmt: skip
     assert_changes_mid_fire(assert_matches_oracle(scenario, form), scenario)
 
@@ -374,17 +335,12 @@ def test_weather_entries_with_their_own_moistures(form: Form) -> None:
 # --- Heterogeneous landscapes, hand-built ---------------------------------------------------------------
 
 
-def on_landscape(land: Landscape, weather: tuple[WeatherEntry, ...], ignitions: tuple[Ignition, ...],
-                 moisture: FuelMoisture = MOISTURE) -> Scenario:  # fmt: skip
-    return Scenario(name="oracle-landscape", moisture=moisture, weather=weather, ignitions=ignitions, landscape=land)
-
-
 @FORMS
 def test_patchwork_with_wind_shifts(form: Form) -> None:
     """A 36 x 36 patchwork of eight fuels (grass to litter), flat, the wind turning three times."""
     land = landscapes.landscape(36, 36, 5.0, np.random.default_rng(20261215), codes=(1, 3, 8, 10, 102, 145, 165, 189),
                                 patches=14, max_slope_deg=0.0)  # fmt: skip
-    scenario = on_landscape(land, _weather((0.0, 2.0, 0.0), (600.0, 5.0, 100.0), (1500.0, 1.0, 250.0),
+    scenario = on_landscape(land, weather_entries((0.0, 2.0, 0.0), (600.0, 5.0, 100.0), (1500.0, 1.0, 250.0),
                                            (2600.0, 3.0, 330.0)), (Ignition(18, 18, 0.0),))  # fmt: skip
     assert_heterogeneous(scenario)
     assert_changes_mid_fire(assert_matches_oracle(scenario, form), scenario)
@@ -397,7 +353,7 @@ def test_steep_terrain_with_smooth_aspect(units: SlopeUnits, form: Form) -> None
     smoothly across the grid; two fuels; a wind change."""
     land = landscapes.landscape(30, 34, 10.0, np.random.default_rng(7), codes=(2, 165), patches=4,
                                 max_slope_deg=70.0, slope_units=units)  # fmt: skip
-    scenario = on_landscape(land, _weather((0.0, 1.5, 45.0), (900.0, 4.0, 200.0)), (Ignition(15, 17, 0.0),))
+    scenario = on_landscape(land, weather_entries((0.0, 1.5, 45.0), (900.0, 4.0, 200.0)), (Ignition(15, 17, 0.0),))
     assert_heterogeneous(scenario)
     assert_matches_oracle(scenario, form)
 
@@ -415,7 +371,7 @@ def test_roads_with_gaps(form: Form) -> None:
     land = Landscape(fuel=fuel, slope=np.full((rows, cols), 10.0, np.float32),
                      aspect_deg=landscapes.smooth_field(rows, cols, 0.0, 360.0, np.random.default_rng(4)),
                      slope_units=SlopeUnits.DEGREES, cell_size_m=2.0)  # fmt: skip
-    scenario = on_landscape(land, _weather((0.0, 3.0, 0.0), (200.0, 3.0, 180.0)), (Ignition(2, 3, 0.0),))
+    scenario = on_landscape(land, weather_entries((0.0, 3.0, 0.0), (200.0, 3.0, 180.0)), (Ignition(2, 3, 0.0),))
     assert_heterogeneous(scenario)
     arrival = assert_matches_oracle(scenario, form)
     assert np.isnan(arrival[10, :25]).all() and np.isnan(arrival[21, 6:]).all()
@@ -432,7 +388,7 @@ def test_nodata_holes_and_several_ignitions(form: Form) -> None:
     cells = landscapes.flammable_cells(land)
     picks = [cells[k] for k in np.random.default_rng(12).choice(len(cells), 3, replace=False)]
     ignitions = tuple(Ignition(row, col, time) for (row, col), time in zip(picks, (0.0, 400.0, 1500.0), strict=True))
-    scenario = on_landscape(land, _weather((0.0, 2.0, 300.0), (700.0, 6.0, 30.0), (1200.0, 0.0, 0.0)), ignitions)
+    scenario = on_landscape(land, weather_entries((0.0, 2.0, 300.0), (700.0, 6.0, 30.0), (1200.0, 0.0, 0.0)), ignitions)
     assert_heterogeneous(scenario)
     assert_matches_oracle(scenario, form)
 
@@ -450,7 +406,7 @@ def test_fuel_too_wet_to_spread(form: Form) -> None:
     assert get_fuel_model(3).moisture_of_extinction_dead > 0.13
     land = Landscape(fuel=fuel, slope=np.zeros((rows, cols)), aspect_deg=np.zeros((rows, cols)),
                      slope_units=SlopeUnits.DEGREES, cell_size_m=1.0)  # fmt: skip
-    scenario = on_landscape(land, _weather((0.0, 2.0, 270.0), (30.0, 1.0, 90.0)), (Ignition(12, 2, 0.0),), wet)
+    scenario = on_landscape(land, weather_entries((0.0, 2.0, 270.0), (30.0, 1.0, 90.0)), (Ignition(12, 2, 0.0),), wet)
     arrival = assert_matches_oracle(scenario, form)
     fm3 = fuel == 3
     assert not np.isnan(arrival[fm3]).any()
@@ -471,7 +427,7 @@ def test_large_landscape_atomic() -> None:
     picks = [cells[k] for k in np.random.default_rng(2027).choice(len(cells), 4, replace=False)]
     times = (0.0, 1800.0, 3600.0, 7200.0)
     ignitions = tuple(Ignition(row, col, time) for (row, col), time in zip(picks, times, strict=True))
-    weather = _weather((0.0, 3.0, 270.0), (2400.0, 7.0, 300.0), (5000.0, 2.0, 30.0), (9000.0, 5.0, 180.0),
+    weather = weather_entries((0.0, 3.0, 270.0), (2400.0, 7.0, 300.0), (5000.0, 2.0, 30.0), (9000.0, 5.0, 180.0),
                        (15000.0, 1.0, 90.0))  # fmt: skip
     scenario = on_landscape(land, weather, ignitions)
     assert_heterogeneous(scenario)
