@@ -16,6 +16,7 @@ from firedevs.fire import (
     OutOfRangeError,
     eccentricity,
     length_to_breadth_ratio,
+    move_name,
     neighbour_angles_deg,
     neighbour_bearings_deg,
     neighbour_delays,
@@ -166,6 +167,30 @@ def test_a_bad_neighbourhood_names_itself_and_the_counts(value: object) -> None:
                                              r"spreads to\), got ") as raised:  # fmt: skip
         neighbourhood_of(value)
     assert str(raised.value).endswith(f"got {value!r}") and raised.value.argument == "neighbourhood"
+
+
+#: The 16 points of the compass, clockwise from north, 22.5 degrees apart.
+SIXTEEN_POINTS = ("N", "NNE", "NE", "ENE", "E", "ESE", "SE", "SSE", "S", "SSW", "SW", "WSW", "W", "WNW", "NW", "NNW")
+
+
+def test_move_names_are_the_compass_point_of_their_bearing() -> None:
+    """Each of the 24 moves is named by the nearest of the 16 compass points to its bearing (here by complex
+    argument, not the module's table), with 2 for two cells along one of the 8 rays; no two share a name.
+    Catches a table with a row and a column swapped (NNE for (-1, 2)) or a two-cell move without its 2."""
+    names = [move_name(*m) for m in neighbour_offsets(Neighbourhood.SQUARE_24)]
+    assert len(set(names)) == 24
+    assert [move_name(*m) for m in NEIGHBOUR_OFFSETS] == list(COMPASS)
+    for (r, c), name in zip(neighbour_offsets(Neighbourhood.SQUARE_24), names, strict=True):
+        bearing = np.degrees(np.angle(complex(-r, c))) % 360.0  # north the real axis, east the imaginary
+        nearest = SIXTEEN_POINTS[round(bearing / 22.5) % 16]
+        along_a_ray = r == 0 or c == 0 or abs(r) == abs(c)
+        assert name == (f"{nearest}2" if along_a_ray and max(abs(r), abs(c)) == 2 else nearest), (r, c)
+
+
+@pytest.mark.parametrize("move", [(0, 0), (3, 0), (0, -3), (3, 1), (2, 3), (-4, -2)])
+def test_move_names_refuse_other_moves(move: tuple[int, int]) -> None:
+    with pytest.raises(FireInputError, match=rf"^move: must be one of the 24 moves .*, got \({move[0]}, {move[1]}\)$"):
+        move_name(*move)
 
 
 def test_moore_neighbourhood_is_the_spec_decomposition_to_the_bit() -> None:

@@ -207,7 +207,9 @@ def test_neighbourhood_table_is_the_ellipse_along_each_move(count: int, capsys: 
     by_offset = {tuple(row["offset"]): row for row in rows}
     assert by_offset[(1, 0)]["compass"] == "S"
     if count > 8:
-        assert by_offset[(2, 1)]["compass"] == "(+2,+1)"
+        assert by_offset[(2, 1)]["compass"] == "SSE" and by_offset[(-1, 2)]["compass"] == "ENE"  # the ports' names
+    if count == 24:
+        assert by_offset[(-2, 0)]["compass"] == "N2" and by_offset[(2, -2)]["compass"] == "SW2"
 
 
 def test_the_eight_are_the_same_in_every_neighbourhood(capsys: pytest.CaptureFixture[str]) -> None:
@@ -223,8 +225,8 @@ def test_the_eight_are_the_same_in_every_neighbourhood(capsys: pytest.CaptureFix
 def test_neighbourhood_table_prints_every_move(capsys: pytest.CaptureFixture[str]) -> None:
     assert main([*PAPER, "--neighbourhood", "24"]) == 0
     out = capsys.readouterr().out
-    assert "(+2,+2)" in out and "(-1,+2)" in out and "distance (m)" in out
-    assert sum(1 for line in out.splitlines() if line.startswith(("N", "E", "S", "W", "("))) == 24
+    assert "SE2" in out and "ENE" in out and "distance (m)" in out
+    assert sum(1 for line in out.splitlines() if line.startswith(("N", "E", "S", "W"))) == 24
 
 
 @pytest.mark.parametrize("value", ["12", "4", "eight", "16.0", ""])

@@ -22,16 +22,14 @@ import numpy as np
 import pytest
 
 from firedevs.devs import CouplingKind
-from firedevs.fire import Neighbourhood, neighbour_bearings_deg
+from firedevs.fire import COMPASS, Neighbourhood, move_name, neighbour_bearings_deg
 from firedevs.forest.cell import (
     CELL_CLASSES,
-    COMPASS_PORT_NAMES,
     Burning,
     ForestCell,
     ForestCellSpace,
     KnightForestCell,
     SquareForestCell,
-    move_port_name,
 )
 from firedevs.forest.scenario import Form, Grid, Ignition, Scenario, Terrain
 from firedevs.gis import NO_FUEL, Landscape, SlopeUnits
@@ -74,13 +72,8 @@ def test_one_port_each_way_per_move_named_after_its_bearing(neighbourhood: Neigh
         off_by = abs((SIXTEEN_POINTS.index(point) * 22.5 - bearing + 180.0) % 360.0 - 180.0)
         assert off_by < 11.25 / 2, (d_row, d_col, name)  # the knight's bearings are 3.4 degrees off theirs
         two_cells = max(abs(d_row), abs(d_col)) == 2 and abs(d_row * d_col) != 2
-        assert name.endswith("2") == two_cells and (point in COMPASS_PORT_NAMES or not two_cells)
+        assert name.endswith("2") == two_cells and (point in COMPASS or not two_cells)
     assert issubclass(SquareForestCell, KnightForestCell) and issubclass(KnightForestCell, ForestCell)
-
-
-def test_move_port_names_refuse_other_moves() -> None:
-    with pytest.raises(Exception, match="no port name"):
-        move_port_name(3, 0)
 
 
 def _barred_landscape() -> Scenario:
@@ -107,8 +100,8 @@ def test_couplings_are_the_open_moves(neighbourhood: Neighbourhood) -> None:
                 r, c = row + d_row, col + d_col
                 inside = 0 <= r < rows and 0 <= c < cols
                 if inside and not any(blocked[row + p, col + q] for p, q in crossed_cells(d_row, d_col)):
-                    expected.add((f"c{row}_{col}", f"Out{move_port_name(d_row, d_col)}",
-                                  f"c{r}_{c}", f"In{move_port_name(-d_row, -d_col)}"))  # fmt: skip
+                    expected.add((f"c{row}_{col}", f"Out{move_name(d_row, d_col)}",
+                                  f"c{r}_{c}", f"In{move_name(-d_row, -d_col)}"))  # fmt: skip
     found = {(c.src.name, c.src_port.name, c.dst.name, c.dst_port.name)
              for c in space.couplings() if c.kind is CouplingKind.IC}  # fmt: skip
     assert found == expected
@@ -178,7 +171,7 @@ def test_closed_moves_count_as_sent() -> None:
     scenario = replace(_barred_landscape(), neighbourhood=Neighbourhood.KNIGHT_16)
     space = ForestCellSpace(scenario)
     cell = space.cells[5 * 11 + 3]  # just below the road, which runs along row 4
-    names = [move_port_name(*m) for m in moves(Neighbourhood.KNIGHT_16)]
+    names = [move_name(*m) for m in moves(Neighbourhood.KNIGHT_16)]
     closed = {names[i] for i in range(16) if not cell.mask >> i & 1}
     # NNE and NNW cross the road to row 3; ENE and WNW land on it after crossing (4, 4) and (4, 2). N, NE
     # and NW land on the road: open (their messages arrive and change nothing).

@@ -9,7 +9,6 @@ import json
 import numpy as np
 
 from firedevs.fire import (
-    COMPASS,
     FUEL_MODELS,
     FireInputError,
     FuelMoisture,
@@ -18,6 +17,7 @@ from firedevs.fire import (
     SpreadOptions,
     WindHeight,
     WindLimit,
+    move_name,
     neighbour_angles_deg,
     neighbour_bearings_deg,
     neighbour_distances_m,
@@ -76,14 +76,6 @@ def add_neighbourhood_option(parser: argparse.ArgumentParser, default: Neighbour
     parser.add_argument("--neighbourhood", type=_neighbourhood, default=default, metavar="{8,16,24}",
                         help=f"the cells a burning cell spreads to: 8 (Moore, the spec's), 16 (and the knight's "
                         f"moves), 24 (the 5 x 5 square) ({what})")  # fmt: skip
-
-
-def compass_name(d_row: int, d_col: int) -> str:
-    """A move's name: the compass point of one of the 8 (N, NE, ...), else its offset (row +south, col +east)
-    written as ``(-2,+1)``."""
-    if max(abs(d_row), abs(d_col)) == 1:
-        return COMPASS[neighbour_offsets().index((d_row, d_col))]
-    return f"({d_row:+d},{d_col:+d})"
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -200,7 +192,7 @@ def _rothermel_report(args: argparse.Namespace) -> dict:
         "neighbourhood": int(neighbourhood),
         "directions": [
             {
-                "compass": compass_name(d_row, d_col),
+                "compass": move_name(d_row, d_col),
                 "offset": [d_row, d_col],
                 "bearing_deg": float(bearing),
                 "distance_m": float(distance),

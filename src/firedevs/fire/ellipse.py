@@ -50,6 +50,28 @@ def neighbourhood_of(count: object) -> Neighbourhood:
     return Neighbourhood(count)
 
 
+#: The knight's moves (d_row, d_col), row 0 north, by the 16-point compass point nearest their bearing
+#: (3.4 degrees off it: atan(1/2) = 26.57 degrees against NNE's 22.5).
+_KNIGHT_MOVE_NAMES = {
+    (-2, 1): "NNE", (-1, 2): "ENE", (1, 2): "ESE", (2, 1): "SSE",
+    (2, -1): "SSW", (1, -2): "WSW", (-1, -2): "WNW", (-2, -1): "NNW",
+}  # fmt: skip
+
+
+def move_name(d_row: int, d_col: int) -> str:
+    """A move's name, the one its ports bear after In/Out in the coupled form: the compass point for the 8
+    neighbours (N, NE, ...) and the knight's moves (NNE, ENE, ...), the compass point and 2 for a move two
+    cells along one of the 8 rays (N2, NE2, ...). Any other move raises `FireInputError` ("move")."""
+    if (d_row, d_col) in _KNIGHT_MOVE_NAMES:
+        return _KNIGHT_MOVE_NAMES[(d_row, d_col)]
+    step = max(abs(d_row), abs(d_col))
+    if step not in (1, 2) or d_row % step or d_col % step:
+        raise FireInputError("move", f"must be one of the 24 moves to the 5 x 5 square around a cell, "
+                                     f"got {(d_row, d_col)}")  # fmt: skip
+    name = COMPASS[NEIGHBOUR_OFFSETS.index((d_row // step, d_col // step))]
+    return name if step == 1 else f"{name}2"
+
+
 def _in_neighbourhood(d_row: int, d_col: int, neighbourhood: Neighbourhood) -> bool:
     steps = {abs(d_row), abs(d_col)}
     if neighbourhood is Neighbourhood.MOORE_8:

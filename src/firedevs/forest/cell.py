@@ -8,7 +8,7 @@ the fire reaches that neighbour's centre, and turns to Ash after its last messag
 (InPar) makes a burning cell compute what is left of each distance and ask again (spec eq. 5).
 
 Larger neighbourhoods (``[run] neighbourhood``) add one input and one output port per move, named
-after the move's compass bearing:
+after the move's compass bearing (`firedevs.fire.move_name`, the names `firedevs rothermel` prints too):
 
 - 16 (``KnightForestCell``): the spec's ports and the knight's moves, two cells along one axis and one
   along the other, named by the 16-point compass point nearest their bearing: NNE (2 north, 1 east;
@@ -36,8 +36,7 @@ from typing import Any
 import numpy as np
 
 from firedevs.devs import INFINITY, Atomic, Coupled, InPort, Inputs, OutPort, Outputs, Port, time_until
-from firedevs.errors import InvalidInputError
-from firedevs.fire import Neighbourhood, neighbour_offsets, opposite_directions
+from firedevs.fire import COMPASS, NEIGHBOUR_OFFSETS, Neighbourhood, move_name, neighbour_offsets, opposite_directions
 from firedevs.forest.components import GISInterface, Igniter, IgnitionOrder, RothermelModel, SpreadRequest
 from firedevs.forest.rates import LandscapeRates, landscape_rates
 from firedevs.forest.scenario import Scenario
@@ -50,26 +49,10 @@ from firedevs.forest.spread import (
     remaining_distance,
 )
 
-#: The 8 neighbours' compass names, in the order of `neighbour_offsets(MOORE_8)`.
-COMPASS_PORT_NAMES = ("N", "NE", "E", "SE", "S", "SW", "W", "NW")
-#: The knight's moves (d_row, d_col), row 0 north, by the 16-point compass point nearest their bearing.
-KNIGHT_PORT_NAMES = {
-    (-2, 1): "NNE", (-1, 2): "ENE", (1, 2): "ESE", (2, 1): "SSE",
-    (2, -1): "SSW", (1, -2): "WSW", (-1, -2): "WNW", (-2, -1): "NNW",
-}  # fmt: skip
-
-
-def move_port_name(d_row: int, d_col: int) -> str:
-    """The name a move's ports bear after In/Out: a compass point for the 8 neighbours and the knight's
-    moves, the compass point and 2 for a move two cells along one of the 8 rays (N2, NE2, ...)."""
-    if (d_row, d_col) in KNIGHT_PORT_NAMES:
-        return KNIGHT_PORT_NAMES[(d_row, d_col)]
-    step = max(abs(d_row), abs(d_col))
-    unit = (d_row // step, d_col // step)
-    if step not in (1, 2) or (unit[0] * step, unit[1] * step) != (d_row, d_col):
-        raise InvalidInputError(f"no port name for the move {(d_row, d_col)}")
-    name = COMPASS_PORT_NAMES[neighbour_offsets(Neighbourhood.MOORE_8).index(unit)]
-    return name if step == 1 else f"{name}2"
+#: The knight's moves' names (NNE, ENE, ..., NNW), clockwise from north as in `neighbour_offsets`.
+_KNIGHT_NAMES = tuple(move_name(*m) for m in neighbour_offsets(Neighbourhood.KNIGHT_16) if m not in NEIGHBOUR_OFFSETS)
+#: The names of the moves two cells along the compass rays (N2, NE2, ..., NW2).
+_TWO_CELL_NAMES = tuple(move_name(2 * d_row, 2 * d_col) for d_row, d_col in NEIGHBOUR_OFFSETS)
 
 
 class Step(enum.Enum):
@@ -172,12 +155,12 @@ class ForestCell(Atomic):
     move_in_ports: tuple[Port, ...] = ()
     move_out_ports: tuple[Port, ...] = ()
 
-    in_n, in_ne, in_e, in_se, in_s, in_sw, in_w, in_nw = (InPort(float, name=f"In{n}") for n in COMPASS_PORT_NAMES)
+    in_n, in_ne, in_e, in_se, in_s, in_sw, in_w, in_nw = (InPort(float, name=f"In{n}") for n in COMPASS)
     in_ign = InPort(IgnitionOrder, name="InIgn")
     in_par = InPort(WeatherChange, name="InPar")
     in_rot = InPort(SpreadAnswer, name="InRot")
     out_n, out_ne, out_e, out_se, out_s, out_sw, out_w, out_nw = (
-        OutPort(float, name=f"Out{n}") for n in COMPASS_PORT_NAMES
+        OutPort(float, name=f"Out{n}") for n in COMPASS
     )
     out_par = OutPort(SpreadRequest, name="OutPar")
 
@@ -292,10 +275,10 @@ class KnightForestCell(ForestCell):
     __slots__ = ()
     neighbourhood = Neighbourhood.KNIGHT_16
     in_nne, in_ene, in_ese, in_sse, in_ssw, in_wsw, in_wnw, in_nnw = (
-        InPort(float, name=f"In{n}") for n in KNIGHT_PORT_NAMES.values()
+        InPort(float, name=f"In{n}") for n in _KNIGHT_NAMES
     )
     out_nne, out_ene, out_ese, out_sse, out_ssw, out_wsw, out_wnw, out_nnw = (
-        OutPort(float, name=f"Out{n}") for n in KNIGHT_PORT_NAMES.values()
+        OutPort(float, name=f"Out{n}") for n in _KNIGHT_NAMES
     )
 
 
@@ -305,9 +288,9 @@ class SquareForestCell(KnightForestCell):
 
     __slots__ = ()
     neighbourhood = Neighbourhood.SQUARE_24
-    in_n2, in_ne2, in_e2, in_se2, in_s2, in_sw2, in_w2, in_nw2 = (InPort(float, name=f"In{n}2") for n in COMPASS_PORT_NAMES)
+    in_n2, in_ne2, in_e2, in_se2, in_s2, in_sw2, in_w2, in_nw2 = (InPort(float, name=f"In{n}") for n in _TWO_CELL_NAMES)
     out_n2, out_ne2, out_e2, out_se2, out_s2, out_sw2, out_w2, out_nw2 = (
-        OutPort(float, name=f"Out{n}2") for n in COMPASS_PORT_NAMES
+        OutPort(float, name=f"Out{n}") for n in _TWO_CELL_NAMES
     )
 
 
@@ -316,7 +299,7 @@ CELL_CLASSES: dict[Neighbourhood, type[ForestCell]] = {
     cls.neighbourhood: cls for cls in (ForestCell, KnightForestCell, SquareForestCell)
 }
 for _cls in CELL_CLASSES.values():
-    _names = [move_port_name(*move) for move in neighbour_offsets(_cls.neighbourhood)]
+    _names = [move_name(*move) for move in neighbour_offsets(_cls.neighbourhood)]
     _cls.move_in_ports = tuple(next(p for p in _cls._class_in_ports if p.name == f"In{n}") for n in _names)
     _cls.move_out_ports = tuple(next(p for p in _cls._class_out_ports if p.name == f"Out{n}") for n in _names)
 
