@@ -518,7 +518,8 @@ def test_a_bad_neighbourhood_exits_2_before_anything(
         main([command[0], str(tiny), *command[1:], "--neighbourhood", value, *outputs])
     assert caught.value.code == 2
     err = capsys.readouterr().err
-    assert f"argument --neighbourhood: {value!r} is not a neighbourhood; choose 8, 16, 24" in err
+    assert "argument --neighbourhood: must be one of 8, 16, 24 (the cells a burning cell spreads to), got " in err
+    assert value in err.rsplit("got ", 1)[1]  # the value typed
     assert not out.exists()
 
 
@@ -576,13 +577,14 @@ def test_run_and_compare_with_a_larger_neighbourhood(tiny: Path, tmp_path: Path,
 
     out = tmp_path / "out"
     assert main(["run", str(tiny), "--neighbourhood", str(count), "--out", str(out), "--quiet"]) == 0
+    assert f"20 x 20 cells of 1 m, {count} neighbours" in capsys.readouterr().out  # the table says so too
     ran = load_scenario(out / "scenario.toml")
     assert ran.neighbourhood == count
     with rasterio.open(out / "arrival_time.tif") as raster:
         arrival = raster.read(1)
     expected = arrival_times(ran)
     np.testing.assert_array_equal(np.isnan(arrival), np.isnan(expected))
-    # Sums of the same delays in another order (tests/forest/test_oracle.py's RTOL).
+    # Sums of the same delays in another order (tests/forest/oracle_checks.py's RTOL).
     np.testing.assert_allclose(arrival, expected, rtol=1e-9, atol=0.0)
     eight = arrival_times(dataclasses.replace(ran, neighbourhood=8))
     assert not np.allclose(arrival, eight, rtol=1e-3, equal_nan=True)  # K moves do change the fire
