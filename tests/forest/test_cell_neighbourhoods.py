@@ -22,32 +22,27 @@ import numpy as np
 import pytest
 
 from firedevs.devs import CouplingKind
-from firedevs.fire import Neighbourhood, neighbour_bearings_deg
+from firedevs.fire import COMPASS, Neighbourhood, move_name, neighbour_bearings_deg
 from firedevs.forest.cell import (
     CELL_CLASSES,
-    COMPASS_PORT_NAMES,
     Burning,
     ForestCell,
     ForestCellSpace,
     KnightForestCell,
     SquareForestCell,
-    move_port_name,
 )
-from firedevs.forest.scenario import Form, Grid, Ignition, Scenario, Terrain, WeatherEntry
+from firedevs.forest.scenario import Form, Grid, Ignition, Scenario, Terrain
 from firedevs.gis import NO_FUEL, Landscape, SlopeUnits
 from tests.forest import landscapes
+from tests.forest.landscapes import on_landscape, weather_entries
 from tests.forest.oracle import crossed_cells, moves
-from tests.forest.test_oracle import assert_heterogeneous, assert_matches_oracle, on_landscape
+from tests.forest.oracle_checks import assert_heterogeneous, assert_matches_oracle
 
 LARGER = pytest.mark.parametrize("neighbourhood", [Neighbourhood.KNIGHT_16, Neighbourhood.SQUARE_24],
                                  ids=lambda n: str(int(n)))  # fmt: skip
 EVERY = pytest.mark.parametrize("neighbourhood", list(Neighbourhood), ids=lambda n: str(int(n)))
 #: The 16 points of the compass, clockwise from north, 22.5 degrees apart.
 SIXTEEN_POINTS = ("N", "NNE", "NE", "ENE", "E", "ESE", "SE", "SSE", "S", "SSW", "SW", "WSW", "W", "WNW", "NW", "NNW")
-
-
-def _weather(*entries: tuple[float, float, float]) -> tuple[WeatherEntry, ...]:
-    return tuple(WeatherEntry(*entry) for entry in entries)
 
 
 def test_the_8_neighbourhood_keeps_the_spec_ports() -> None:
@@ -77,13 +72,8 @@ def test_one_port_each_way_per_move_named_after_its_bearing(neighbourhood: Neigh
         off_by = abs((SIXTEEN_POINTS.index(point) * 22.5 - bearing + 180.0) % 360.0 - 180.0)
         assert off_by < 11.25 / 2, (d_row, d_col, name)  # the knight's bearings are 3.4 degrees off theirs
         two_cells = max(abs(d_row), abs(d_col)) == 2 and abs(d_row * d_col) != 2
-        assert name.endswith("2") == two_cells and (point in COMPASS_PORT_NAMES or not two_cells)
+        assert name.endswith("2") == two_cells and (point in COMPASS or not two_cells)
     assert issubclass(SquareForestCell, KnightForestCell) and issubclass(KnightForestCell, ForestCell)
-
-
-def test_move_port_names_refuse_other_moves() -> None:
-    with pytest.raises(Exception, match="no port name"):
-        move_port_name(3, 0)
 
 
 def _barred_landscape() -> Scenario:
@@ -91,8 +81,8 @@ def _barred_landscape() -> Scenario:
     gap, and a lone cell."""
     nonflammable = tuple((4, c) for c in range(11) if c not in (7,)) + ((1, 2),)
     return Scenario(name="barred", grid=Grid(9, 11, 2.0), fuel_model=1, moisture=landscapes.MOISTURE,
-                    terrain=Terrain(0.0, 0.0), weather=_weather((0.0, 1.0, 30.0)), ignitions=(Ignition(7, 3, 0.0),),
-                    nonflammable=nonflammable)  # fmt: skip
+                    terrain=Terrain(0.0, 0.0), weather=weather_entries((0.0, 1.0, 30.0)),
+                    ignitions=(Ignition(7, 3, 0.0),), nonflammable=nonflammable)  # fmt: skip
 
 
 @EVERY
@@ -110,8 +100,8 @@ def test_couplings_are_the_open_moves(neighbourhood: Neighbourhood) -> None:
                 r, c = row + d_row, col + d_col
                 inside = 0 <= r < rows and 0 <= c < cols
                 if inside and not any(blocked[row + p, col + q] for p, q in crossed_cells(d_row, d_col)):
-                    expected.add((f"c{row}_{col}", f"Out{move_port_name(d_row, d_col)}",
-                                  f"c{r}_{c}", f"In{move_port_name(-d_row, -d_col)}"))  # fmt: skip
+                    expected.add((f"c{row}_{col}", f"Out{move_name(d_row, d_col)}",
+                                  f"c{r}_{c}", f"In{move_name(-d_row, -d_col)}"))  # fmt: skip
     found = {(c.src.name, c.src_port.name, c.dst.name, c.dst_port.name)
              for c in space.couplings() if c.kind is CouplingKind.IC}  # fmt: skip
     assert found == expected
@@ -131,7 +121,7 @@ def test_diagonal_line_is_not_crossed(neighbourhood: Neighbourhood) -> None:
     side = 16
     line = tuple((r, r) for r in range(side)) + tuple((r, r + 1) for r in range(side - 1))
     scenario = Scenario(name="diagonal", grid=Grid(side, side, 1.0), fuel_model=3, moisture=landscapes.MOISTURE,
-                        terrain=Terrain(0.0, 0.0), weather=_weather((0.0, 4.0, 225.0), (20.0, 6.0, 200.0)),
+                        terrain=Terrain(0.0, 0.0), weather=weather_entries((0.0, 4.0, 225.0), (20.0, 6.0, 200.0)),
                         ignitions=(Ignition(12, 2, 0.0),), nonflammable=line, neighbourhood=neighbourhood)  # fmt: skip
     arrival = assert_matches_oracle(scenario, Form.COUPLED)
     row, col = np.mgrid[0:side, 0:side]
@@ -145,7 +135,7 @@ def test_patchwork_with_wind_shifts(neighbourhood: Neighbourhood) -> None:
     """A 20 x 22 patchwork of six fuels on a slope, the wind turning twice mid-fire."""
     land = landscapes.landscape(20, 22, 5.0, np.random.default_rng(16), codes=(1, 3, 8, 102, 145, 165), patches=9,
                                 max_slope_deg=30.0)  # fmt: skip
-    scenario = replace(on_landscape(land, _weather((0.0, 2.0, 0.0), (300.0, 5.0, 100.0), (700.0, 1.0, 250.0)),
+    scenario = replace(on_landscape(land, weather_entries((0.0, 2.0, 0.0), (300.0, 5.0, 100.0), (700.0, 1.0, 250.0)),
                                     (Ignition(10, 11, 0.0),)), neighbourhood=neighbourhood)  # fmt: skip
     assert_heterogeneous(scenario)
     arrival = assert_matches_oracle(scenario, Form.COUPLED)
@@ -168,7 +158,7 @@ def test_roads_holes_and_several_ignitions(neighbourhood: Neighbourhood) -> None
                      slope_units=SlopeUnits.DEGREES, cell_size_m=2.0)  # fmt: skip
     cells = landscapes.flammable_cells(land)
     ignitions = (Ignition(2, 3, 0.0), Ignition(*cells[-1], 60.0), Ignition(*cells[len(cells) // 2], 150.0))
-    scenario = replace(on_landscape(land, _weather((0.0, 3.0, 0.0), (100.0, 3.0, 180.0)), ignitions),
+    scenario = replace(on_landscape(land, weather_entries((0.0, 3.0, 0.0), (100.0, 3.0, 180.0)), ignitions),
                        neighbourhood=neighbourhood)  # fmt: skip
     assert_heterogeneous(scenario)
     arrival = assert_matches_oracle(scenario, Form.COUPLED)
@@ -181,7 +171,7 @@ def test_closed_moves_count_as_sent() -> None:
     scenario = replace(_barred_landscape(), neighbourhood=Neighbourhood.KNIGHT_16)
     space = ForestCellSpace(scenario)
     cell = space.cells[5 * 11 + 3]  # just below the road, which runs along row 4
-    names = [move_port_name(*m) for m in moves(Neighbourhood.KNIGHT_16)]
+    names = [move_name(*m) for m in moves(Neighbourhood.KNIGHT_16)]
     closed = {names[i] for i in range(16) if not cell.mask >> i & 1}
     # NNE and NNW cross the road to row 3; ENE and WNW land on it after crossing (4, 4) and (4, 2). N, NE
     # and NW land on the road: open (their messages arrive and change nothing).

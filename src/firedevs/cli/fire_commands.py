@@ -9,7 +9,6 @@ import json
 import numpy as np
 
 from firedevs.fire import (
-    COMPASS,
     FUEL_MODELS,
     FireInputError,
     FuelMoisture,
@@ -18,10 +17,12 @@ from firedevs.fire import (
     SpreadOptions,
     WindHeight,
     WindLimit,
+    move_name,
     neighbour_angles_deg,
     neighbour_bearings_deg,
     neighbour_distances_m,
     neighbour_offsets,
+    neighbourhood_of,
     surface_fire,
 )
 from firedevs.fire.ellipse import neighbour_delays
@@ -58,12 +59,15 @@ class CommandInputError(FireInputError):
 
 
 def _neighbourhood(text: str) -> Neighbourhood:
-    counts = ", ".join(str(int(member)) for member in Neighbourhood)
+    """argparse's type of ``--neighbourhood``: the count typed, checked by `firedevs.fire.neighbourhood_of`."""
     try:
-        return Neighbourhood(int(text))
+        count: int | str = int(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a neighbourhood; choose {counts} (the cells a burning "
-                                         "cell spreads to)") from None  # fmt: skip
+        count = text  # not an integer ("moore", "8.0"): refused below like any other value
+    try:
+        return neighbourhood_of(count)
+    except FireInputError as error:
+        raise argparse.ArgumentTypeError(str(error).removeprefix(f"{error.argument}: ")) from None
 
 
 def add_neighbourhood_option(parser: argparse.ArgumentParser, default: Neighbourhood | None, what: str) -> None:
@@ -72,14 +76,6 @@ def add_neighbourhood_option(parser: argparse.ArgumentParser, default: Neighbour
     parser.add_argument("--neighbourhood", type=_neighbourhood, default=default, metavar="{8,16,24}",
                         help=f"the cells a burning cell spreads to: 8 (Moore, the spec's), 16 (and the knight's "
                         f"moves), 24 (the 5 x 5 square) ({what})")  # fmt: skip
-
-
-def compass_name(d_row: int, d_col: int) -> str:
-    """A move's name: the compass point of one of the 8 (N, NE, ...), else its offset (row +south, col +east)
-    written as ``(-2,+1)``."""
-    if max(abs(d_row), abs(d_col)) == 1:
-        return COMPASS[neighbour_offsets().index((d_row, d_col))]
-    return f"({d_row:+d},{d_col:+d})"
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -196,7 +192,7 @@ def _rothermel_report(args: argparse.Namespace) -> dict:
         "neighbourhood": int(neighbourhood),
         "directions": [
             {
-                "compass": compass_name(d_row, d_col),
+                "compass": move_name(d_row, d_col),
                 "offset": [d_row, d_col],
                 "bearing_deg": float(bearing),
                 "distance_m": float(distance),
