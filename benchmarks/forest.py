@@ -123,7 +123,7 @@ def _hold(form: Any, precision: Any, rows: int) -> dict[str, Any]:
     finished = time.perf_counter()
     peak_above = max_rss_bytes() - rss_before
     if form is Form.ATOMIC:
-        ignited = int(np.count_nonzero(reader.state.phase >= 2))  # type: ignore[union-attr]  # BURNING or ASH
+        ignited = reader.state.ignited_count  # type: ignore[union-attr]
     else:
         ignited = int(np.count_nonzero(~np.isnan(reader.arrival())))
     return {
@@ -162,7 +162,7 @@ def worker(kind: str, form_name: str, rows: int, precision_name: str) -> dict[st
             top, reader = build_model(scenario, form, precision)
             Simulator(top).run()
             state = reader.state  # type: ignore[union-attr]
-            arrays = state.arrival.nbytes + state.phase.nbytes
+            arrays = state.slots.nbytes
             out.update(
                 state_array_bytes_per_cell=arrays / cells,
                 state_bytes_per_cell=state.model_nbytes() / cells,

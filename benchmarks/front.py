@@ -135,7 +135,7 @@ def worker(case: str, side: int) -> dict[str, Any]:
     if ignited != cells:
         raise BenchmarkError(f"{case} {side}x{side}: {ignited} of {cells} cells ignited")
     rates = state.landscape_rates
-    per_cell = state.times.nbytes + state.phase.nbytes
+    per_cell = state.slots.nbytes
     kept_distances, kept_done = state.tables[2:4]
     front = sum(array.nbytes for array in (*state.heap, *state.smoulder, kept_distances, kept_done))
     return {

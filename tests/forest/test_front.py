@@ -29,17 +29,19 @@ from hypothesis import Phase, given, settings
 from hypothesis import strategies as st
 
 from firedevs.fire import FuelMoisture, Neighbourhood, SpreadOptions, neighbour_rates, surface_fire
-from firedevs.forest.cellspace import TimePrecision
+from firedevs.errors import InvalidInputError
+from firedevs.forest import _front
+from firedevs.forest.cellspace import CellSpaceState, TimePrecision
 from firedevs.forest.rates import MAX_CLASSES, landscape_rates
 from firedevs.devs import Simulator
 from firedevs.forest.run import build_model, simulate
-from firedevs.forest.scenario import Form, Ignition, Scenario, WeatherEntry
+from firedevs.forest.scenario import BUILTIN_SCENARIOS, Form, Grid, Ignition, Scenario, WeatherEntry
 from firedevs.gis import Landscape, SlopeUnits
 from tests.forest import landscapes
 from tests.forest.heterogeneous import patchwork_scenario
 from tests.forest.oracle import arrival_times as oracle_arrival_times
 from tests.forest.oracle import crossed_cells, moves, rates_by_weather, travel_end_s
-from tests.forest.test_oracle import assert_changes_mid_fire, assert_heterogeneous, assert_matches_oracle
+from tests.forest.oracle_checks import assert_changes_mid_fire, assert_heterogeneous, assert_matches_oracle
 
 MOISTURE = FuelMoisture(0.06, 0.07, 0.08, 0.9, 1.2)
 COMPASS_OFFSETS = ((-1, 0), (-1, 1), (0, 1), (1, 1), (1, 0), (1, -1), (0, -1), (-1, -1))
@@ -344,6 +346,53 @@ def test_a_fire_stopped_mid_way_reports_only_the_cells_ignited(precision: TimePr
     actual = simulate(scenario, Form.ATOMIC, precision=precision).arrival_time_s
     np.testing.assert_array_equal(~np.isnan(actual), lit)
     np.testing.assert_allclose(actual[lit], expected[lit], rtol=RTOL if precision is TimePrecision.FLOAT64 else 2**-24)
+
+
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
+def test_a_cells_slot_says_unburned_ignited_or_nonflammable(dtype: type) -> None:
+    """The one slot per cell (``_front``): an arrival time (>= 0, sign bit clear), NaN or a negated claim
+    (unburned), -inf (nonflammable). Catches a reader that takes slot >= 0 for ignited (a claim at 0 s,
+    -0.0, would read as lit at 0 s) or slot < 0 for unburned (NaN, no claim yet, and -inf would not)."""
+    slots = np.array([np.nan, -0.0, -3.5, 0.0, 2.5, -np.inf], dtype=dtype)
+    unburned = [True, True, True, False, False, False]
+    assert [bool(_front._unburned(slot)) for slot in slots] == unburned
+    arrival, ignited = np.empty_like(slots), np.empty(slots.shape, np.bool_)
+    _front.read_slots(slots, arrival, ignited)
+    assert ignited.tolist() == [False, False, False, True, True, False]
+    np.testing.assert_array_equal(arrival, np.array([np.nan] * 3 + [0.0, 2.5, np.nan], dtype=dtype))
+    assert not np.signbit(arrival[3])
+
+
+def test_an_ignition_at_minus_zero_is_at_zero_and_a_negative_time_is_refused() -> None:
+    """An ignition's time is stored as the cell's slot, and -0.0 (which ``>= 0`` lets through) is a claim's
+    mark: catches a front that stores it as given, which would leave the cell unburned (NaN) and its
+    neighbours unlit. A negative time would read as a claim, or as a kept row of a weather change."""
+    scenario = BUILTIN_SCENARIOS["paper-60"]  # its igniter is not built: the state is driven directly
+    state = CellSpaceState(scenario, landscape_rates(scenario), TimePrecision.FLOAT64)
+    state.change_weather(0.0, 0)
+    state.ignite(30 * 60 + 30, -0.0)
+    state.run(math.inf, at_least_one=False)
+    arrival = state.arrival
+    assert arrival[30 * 60 + 30] == 0.0 and not np.signbit(arrival[30 * 60 + 30])
+    assert state.ignited_count == 3600 and not np.isnan(arrival).any()
+    with pytest.raises(InvalidInputError, match="ignition time: the atomic form's times start at 0 s, got -1.0"):
+        state.ignite(0, -1.0)
+
+
+@pytest.mark.parametrize("precision", TimePrecision, ids=lambda p: p.value)
+def test_the_atomic_state_is_one_slot_per_cell_and_a_front(precision: TimePrecision) -> None:
+    """The state holds one float per cell and a front that grows with the perimeter: on a 1,000 x 1,000 fire
+    all arrays but the slots stay under 0.25 B per cell (measured: 0.11). Catches a second per-cell array
+    (a phase byte per cell would add 1 B) and a front sized by the grid's area."""
+    scenario = replace(BUILTIN_SCENARIOS["paper-60"], grid=Grid(1000, 1000, 1.0), ignitions=(Ignition(500, 500, 0.0),),
+                       report_times_s=())  # fmt: skip
+    top, reader = build_model(scenario, Form.ATOMIC, precision)
+    Simulator(top).run()
+    state = reader.state
+    cells = 1000 * 1000
+    assert state.ignited_count == cells
+    assert state.slots.nbytes == cells * np.dtype(precision.value).itemsize
+    assert 0 < state.model_nbytes() - state.slots.nbytes < 0.25 * cells
 
 
 _STALE_CACHE_PROBE = """

@@ -6,9 +6,12 @@ segment crosses is nonflammable (the move-path rule, ``spread.move_paths``); a m
 treated as a move to outside the grid (it sends nothing, and counts as sent in ``messages_sent``).
 The front is compiled once per K (``FRONTS``), K a constant in its loops.
 
-Per cell the model keeps its arrival time (float64, or float32) and one byte of phase
-(``UNBURNED``, ``NONFLAMMABLE``, ``BURNING``, ``ASH``), beside the landscape's class index
-(``rates.py``), which gives the row of the cell's rates in the table of the weather in force.
+Per cell the model keeps one slot, a float64 (or float32), beside the landscape's class index
+(``rates.py``, the row of the cell's rates in the table of the weather in force): an ignited cell's
+arrival time, >= 0; while unburned, NaN or minus the earliest message on its way (a claim, below);
+``NONFLAMMABLE`` (-inf). There is no phase per cell: the fire only asks whether a cell is unburned or
+nonflammable, which the slot says, and an ignited cell is burning while it is on the heap or the
+smouldering list, Ash once it has left them (``CellSpaceState`` tells the maps).
 
 The front is a 4-ary min-heap over burning cells, one entry per cell, keyed by the time of the
 cell's next *useful* message: its earliest departure, after the current time, toward a neighbour
@@ -78,10 +81,9 @@ from firedevs.errors import ModelError
 from firedevs.fire import Neighbourhood, neighbour_offsets
 from firedevs.forest.spread import move_paths
 
-UNBURNED = 0
-NONFLAMMABLE = 1
-BURNING = 2
-ASH = 3
+#: The slot of a nonflammable cell. An ignited cell's slot is its arrival time, >= 0 with the sign bit
+#: clear; an unburned cell's is NaN, or minus its claim (``_claim``; -0.0 for a claim at 0 s).
+NONFLAMMABLE = -np.inf
 
 #: Status of a run: it stopped at the time limit, or the heap or the smouldering list must grow.
 DONE = 0
@@ -150,6 +152,23 @@ def _prefetch(typingctx, array, index):
 
 
 @njit(**_INLINE)
+def _unburned(slot):
+    """Whether a cell whose slot holds ``slot`` is unburned (NaN, or a claim: negative, or -0.0)."""
+    return not (slot > 0.0 or (slot == 0.0 and not np.signbit(slot))) and slot != NONFLAMMABLE
+
+
+@njit(**_JIT)
+def read_slots(slots, arrival, ignited):
+    """From the cells' slots: ``arrival`` (of the slots' dtype) their arrival times, NaN where not
+    ignited; ``ignited`` (bool) whether each has been ignited (burning or Ash). One pass, no temporaries."""
+    for j in range(slots.shape[0]):
+        slot = slots[j]
+        lit = slot > 0.0 or (slot == 0.0 and not np.signbit(slot))
+        ignited[j] = lit
+        arrival[j] = slot if lit else np.nan
+
+
+@njit(**_INLINE)
 def _departure(i, k, ref, tables):
     """When the message of a cell of class ``k`` toward direction ``i`` leaves (spec eqs. 4 and 5), the
     cell's entry holding ``ref`` (see ``_kept_row``)."""
@@ -203,7 +222,7 @@ def _cells_per_path(n_moves):
 
 
 @njit(**_INLINE)
-def _open_target(row, col, i, rows, cols, n_moves, phase):
+def _open_target(row, col, i, rows, cols, n_moves, slots):
     """The cell that move ``i`` from (row, col) lands on, or -1 when the move is closed: its end outside
     the grid, or a nonflammable cell among those its segment crosses (the move-path rule,
     ``spread.move_paths``). The one place every loop over a cell's moves asks it."""
@@ -216,33 +235,33 @@ def _open_target(row, col, i, rows, cols, n_moves, phase):
     if per_move == 0:  # the 8 neighbours: this returns before any loop is compiled
         return r * cols + c
     for p in range(i * per_move, (i + 1) * per_move):
-        if phase[(row + path_row[p]) * cols + col + path_col[p]] == NONFLAMMABLE:
+        if slots[(row + path_row[p]) * cols + col + path_col[p]] == NONFLAMMABLE:
             return -1
     return r * cols + c
 
 
 @njit(**_INLINE)
 def _claim(neighbour, dep, arrival):
-    """Whether a message reaching the unburned ``neighbour`` at ``dep`` (finite) may still ignite it,
-    that is whether no message kept so far reaches it earlier; if so, it is kept, and the earliest
-    kept is recorded in the neighbour's arrival slot, rounded up when the slot is float32 (NaN: none).
+    """Whether a message reaching the unburned ``neighbour`` at ``dep`` (finite, >= 0) may still ignite
+    it, that is whether no message kept so far reaches it earlier; if so, it is kept, and the earliest
+    kept is recorded, negated, in the neighbour's slot (NaN: none), rounded up when the slot is float32.
     Exact: a message is dropped only when a kept one arrives strictly earlier, and the earliest kept
     one is never dropped (its departure is not above the recorded time), so it ignites the neighbour."""
-    known = arrival[neighbour]
+    known = -arrival[neighbour]
     if dep > known:  # False when known is NaN
         return False
     if not dep >= known:
-        arrival[neighbour] = dep
-        if arrival[neighbour] < dep:
+        arrival[neighbour] = -dep  # -0.0 for a claim at 0 s: still unburned (``_unburned``)
+        if -arrival[neighbour] < dep:
             # float32 rounded it down (a dropped message must arrive later than the record): dep times
             # 1 + 2^-23 is at least the next float32 above dep, whose ulp is at most dep 2^-23, so it
             # rounds to a float32 >= dep. (np.nextafter would step in float64 and round back.)
-            arrival[neighbour] = dep * (1.0 + 2.0**-23)
+            arrival[neighbour] = -(dep * (1.0 + 2.0**-23))
     return True
 
 
 @njit(**_INLINE)
-def _next(cell, k, ref, t, strict, rows, cols, n_moves, phase, tables, arrival):
+def _next(cell, k, ref, t, strict, rows, cols, n_moves, tables, arrival):
     """(earliest departure after ``t``, or at ``t`` unless ``strict``, toward an unburned neighbour
     (inf if none), last departure of all (-inf if the cell has no open move)) of ``cell``, of class ``k``."""
     row = cell // cols
@@ -250,12 +269,12 @@ def _next(cell, k, ref, t, strict, rows, cols, n_moves, phase, tables, arrival):
     useful = np.inf
     last = -np.inf
     for i in range(n_moves):
-        neighbour = _open_target(row, col, i, rows, cols, n_moves, phase)
+        neighbour = _open_target(row, col, i, rows, cols, n_moves, arrival)
         if neighbour >= 0:
             dep = _departure(i, k, ref, tables)
             if dep > last:
                 last = dep
-            if ((dep > t or (not strict and dep == t)) and dep < np.inf and phase[neighbour] == UNBURNED
+            if ((dep > t or (not strict and dep == t)) and dep < np.inf and _unburned(arrival[neighbour])
                     and _claim(neighbour, dep, arrival) and dep < useful):  # fmt: skip
                 useful = dep
     return useful, last
@@ -303,8 +322,9 @@ def _count_burning(counters):
 
 
 @njit(**_INLINE)
-def _place(cell, k, ref, useful, last, t, phase, heap, smoulder, counters):
-    """A cell not on the heap goes where its next event says: the heap, the smouldering list, or Ash."""
+def _place(cell, k, ref, useful, last, t, heap, smoulder, counters):
+    """A cell not on the heap goes where its next event says: the heap, the smouldering list, or
+    neither (Ash: every message gone, or a cell with no open move)."""
     packed = cell | np.int64(k) << _CLASS_SHIFT
     if useful < np.inf:
         size = counters[SIZE]
@@ -315,32 +335,29 @@ def _place(cell, k, ref, useful, last, t, phase, heap, smoulder, counters):
         n = counters[SMOULDERING]
         smoulder[0][n], smoulder[1][n], smoulder[2][n] = last, ref, packed
         counters[SMOULDERING] = n + 1
-    else:
-        phase[cell] = ASH  # every message gone (or a cell with no neighbour): nothing left to send
     _count_burning(counters)
 
 
 @njit(**_INLINE)
-def ignite(cell, t, rows, cols, n_moves, arrival, phase, classes, tables, heap, smoulder, counters):
+def ignite(cell, t, rows, cols, n_moves, arrival, classes, tables, heap, smoulder, counters):
     """Ignite ``cell`` at ``t`` (>= 0) if it is unburned (the heap and the list must have room for one entry)."""
-    if phase[cell] != UNBURNED:
+    if not _unburned(arrival[cell]):
         return
-    arrival[cell] = t
+    arrival[cell] = t + 0.0  # + 0.0: an ignition at -0.0 would read as a claim (``_unburned``)
     counters[IGNITED] += 1
-    phase[cell] = BURNING
     k = classes[cell]
-    useful, last = _next(cell, k, t, t, False, rows, cols, n_moves, phase, tables, arrival)
-    _place(cell, k, t, useful, last, t, phase, heap, smoulder, counters)
+    useful, last = _next(cell, k, t, t, False, rows, cols, n_moves, tables, arrival)
+    _place(cell, k, t, useful, last, t, heap, smoulder, counters)
 
 
 @njit(**_INLINE)
-def _ignite_cell(cell, t, rows, cols, n_moves, arrival, phase, classes, tables, heap, smoulder, counters):
+def _ignite_cell(cell, t, rows, cols, n_moves, arrival, classes, tables, heap, smoulder, counters):
     """``ignite`` for the igniter's orders (called from Python)."""
-    ignite(cell, t, rows, cols, n_moves, arrival, phase, classes, tables, heap, smoulder, counters)
+    ignite(cell, t, rows, cols, n_moves, arrival, classes, tables, heap, smoulder, counters)
 
 
 @njit(**_INLINE)
-def _run_events(t_limit, at_least_one, rows, cols, n_moves, arrival, phase, classes, tables, heap, smoulder,
+def _run_events(t_limit, at_least_one, rows, cols, n_moves, arrival, classes, tables, heap, smoulder,
                counters, result):  # fmt: skip
     """Run every event before ``t_limit`` (and, with ``at_least_one``, the next one whatever its
     time). ``result`` gets [events run, time of the last]. Returns DONE, or NEED_ROOM when the heap
@@ -365,7 +382,7 @@ def _run_events(t_limit, at_least_one, rows, cols, n_moves, arrival, phase, clas
         cell = packed & _CELL_MASK
         k = packed >> _CLASS_SHIFT
         # The smallest child of the top is likely the next event: fetch what it will read while this
-        # one runs (its neighbours' phases and slots, its rates row).
+        # one runs (its neighbours' slots, its rates row).
         size = counters[SIZE]
         if size > 1:
             child = 1
@@ -374,7 +391,6 @@ def _run_events(t_limit, at_least_one, rows, cols, n_moves, arrival, phase, clas
                     child = other
             ahead = h_cell[child] & _CELL_MASK
             for d in (-cols, 0, cols):
-                _prefetch(phase, ahead + d)
                 _prefetch(arrival, ahead + d)
             _prefetch(tables[1], (h_cell[child] >> _CLASS_SHIFT) * n_moves)
         row = cell // cols
@@ -384,15 +400,15 @@ def _run_events(t_limit, at_least_one, rows, cols, n_moves, arrival, phase, clas
         useful = np.inf
         last = -np.inf
         for i in range(n_moves):
-            neighbour = _open_target(row, col, i, rows, cols, n_moves, phase)
+            neighbour = _open_target(row, col, i, rows, cols, n_moves, arrival)
             if neighbour >= 0:
                 dep = _departure(i, k, ref, tables)
                 if dep > last:
                     last = dep
-                if phase[neighbour] == UNBURNED:
+                if _unburned(arrival[neighbour]):
                     if dep == t:
                         # New entries have keys >= t: the cell being run stays at the top.
-                        ignite(neighbour, t, rows, cols, n_moves, arrival, phase, classes, tables, heap, smoulder,
+                        ignite(neighbour, t, rows, cols, n_moves, arrival, classes, tables, heap, smoulder,
                                counters)  # fmt: skip
                     elif t < dep < np.inf and _claim(neighbour, dep, arrival) and dep < useful:
                         useful = dep
@@ -404,7 +420,7 @@ def _run_events(t_limit, at_least_one, rows, cols, n_moves, arrival, phase, clas
             h_key[0], h_ref[0], h_cell[0] = h_key[size], h_ref[size], h_cell[size]
             counters[SIZE] = size
             _sift_down(0, size, heap)
-            _place(cell, k, ref, useful, last, t, phase, heap, smoulder, counters)
+            _place(cell, k, ref, useful, last, t, heap, smoulder, counters)
         sent += 1
         last_event = t
     result[0] = sent
@@ -413,15 +429,14 @@ def _run_events(t_limit, at_least_one, rows, cols, n_moves, arrival, phase, clas
 
 
 @njit(**_JIT)
-def settle(t, phase, smoulder, counters, marks):
-    """Smouldering cells whose last message has left by ``t`` turn to Ash; ``marks[0]`` keeps the
-    latest such time (a transition of the model)."""
+def settle(t, smoulder, counters, marks):
+    """Smouldering cells whose last message has left by ``t`` turn to Ash, that is leave the list;
+    ``marks[0]`` keeps the latest such time (a transition of the model)."""
     s_last, s_ref, s_cell = smoulder
     n = counters[SMOULDERING]
     j = 0
     while j < n:
         if s_last[j] <= t and s_last[j] < np.inf:  # a message that never leaves keeps its cell burning
-            phase[s_cell[j] & _CELL_MASK] = ASH
             if s_last[j] > marks[0]:
                 marks[0] = s_last[j]
             n -= 1
@@ -432,7 +447,7 @@ def settle(t, phase, smoulder, counters, marks):
 
 
 @njit(**_INLINE)
-def _keep_distances(e, t_change, packed, ref, distances, rows, cols, n_moves, phase, old_tables, new_val,
+def _keep_distances(e, t_change, packed, ref, distances, rows, cols, n_moves, arrival, old_tables, new_val,
                     new_done):  # fmt: skip
     """Row ``e`` of the new distances of an entry at a weather change (spec eq. 5)."""
     old_rates, old_val = old_tables[1], old_tables[2]
@@ -443,7 +458,7 @@ def _keep_distances(e, t_change, packed, ref, distances, rows, cols, n_moves, ph
     t_ref = ref if ref >= 0.0 else old_tables[4]
     done = 0
     for i in range(n_moves):
-        if _open_target(row, col, i, rows, cols, n_moves, phase) >= 0:
+        if _open_target(row, col, i, rows, cols, n_moves, arrival) >= 0:
             dep = _departure(i, k, ref, old_tables)
             if dep <= t_change:  # gone at or before the change (the modular cell sends it first)
                 done |= 1 << i
@@ -456,7 +471,7 @@ def _keep_distances(e, t_change, packed, ref, distances, rows, cols, n_moves, ph
 
 
 @njit(**_INLINE)
-def _change_rates(t_change, distances, old_tables, new_tables, rows, cols, n_moves, arrival, phase, heap, smoulder,
+def _change_rates(t_change, distances, old_tables, new_tables, rows, cols, n_moves, arrival, heap, smoulder,
                   new_heap, new_smoulder, cells, counters, marks):  # fmt: skip
     """A weather change at ``t_change`` (``new_tables[4]``): each message not yet gone keeps the distance
     still to go (spec eq. 5) and goes on at the new rate. Every burning cell (heap and smouldering list,
@@ -466,12 +481,12 @@ def _change_rates(t_change, distances, old_tables, new_tables, rows, cols, n_mov
     new_val, new_done = new_tables[2], new_tables[3]
     e = 0
     for j in range(counters[SIZE]):
-        _keep_distances(e, t_change, heap[2][j], heap[1][j], distances, rows, cols, n_moves, phase, old_tables,
+        _keep_distances(e, t_change, heap[2][j], heap[1][j], distances, rows, cols, n_moves, arrival, old_tables,
                         new_val, new_done)  # fmt: skip
         cells[e] = heap[2][j]
         e += 1
     for j in range(counters[SMOULDERING]):
-        _keep_distances(e, t_change, smoulder[2][j], smoulder[1][j], distances, rows, cols, n_moves, phase,
+        _keep_distances(e, t_change, smoulder[2][j], smoulder[1][j], distances, rows, cols, n_moves, arrival,
                         old_tables, new_val, new_done)  # fmt: skip
         cells[e] = smoulder[2][j]
         e += 1
@@ -487,20 +502,20 @@ def _change_rates(t_change, distances, old_tables, new_tables, rows, cols, n_mov
         for i in range(n_moves):
             r = row + d_row[i]
             c = col + d_col[i]
-            if 0 <= r < rows and 0 <= c < cols and phase[r * cols + c] == UNBURNED:
+            if 0 <= r < rows and 0 <= c < cols and _unburned(arrival[r * cols + c]):
                 arrival[r * cols + c] = np.nan
     for j in range(e):
         cell = cells[j] & _CELL_MASK
         k = cells[j] >> _CLASS_SHIFT
         ref = _kept_ref(j)
-        useful, last = _next(cell, k, ref, t_change, False, rows, cols, n_moves, phase, new_tables, arrival)
+        useful, last = _next(cell, k, ref, t_change, False, rows, cols, n_moves, new_tables, arrival)
         if useful == np.inf and last <= t_change and last > marks[0]:
             marks[0] = last  # its last message left at the change: Ash then
-        _place(cell, k, ref, useful, last, t_change, phase, new_heap, new_smoulder, counters)
+        _place(cell, k, ref, useful, last, t_change, new_heap, new_smoulder, counters)
 
 
 @njit(**_INLINE)
-def _sent_by(t, rows, cols, n_moves, phase, tables, s_ref, s_cell, count, out_cells, out_sent, e, latest):
+def _sent_by(t, rows, cols, n_moves, arrival, tables, s_ref, s_cell, count, out_cells, out_sent, e, latest):
     for j in range(count):
         ref, packed = s_ref[j], s_cell[j]
         cell = packed & _CELL_MASK
@@ -509,7 +524,7 @@ def _sent_by(t, rows, cols, n_moves, phase, tables, s_ref, s_cell, count, out_ce
         col = cell - row * cols
         sent = 0
         for i in range(n_moves):
-            if _open_target(row, col, i, rows, cols, n_moves, phase) < 0:
+            if _open_target(row, col, i, rows, cols, n_moves, arrival) < 0:
                 sent += 1
             else:
                 dep = _departure(i, k, ref, tables)
@@ -524,14 +539,14 @@ def _sent_by(t, rows, cols, n_moves, phase, tables, s_ref, s_cell, count, out_ce
 
 
 @njit(**_INLINE)
-def _messages_sent(t, rows, cols, n_moves, phase, tables, heap, smoulder, counters, out_cells, out_sent):
+def _messages_sent(t, rows, cols, n_moves, arrival, tables, heap, smoulder, counters, out_cells, out_sent):
     """For each burning cell (heap, then smouldering list), how many of its K messages have left by
     ``t``, a message to outside the grid or along a closed move counting as sent (as in the modular
     form). Returns the time the last of them left (-inf if none): the skipped messages are
     transitions of the modular form too."""
-    e, latest = _sent_by(t, rows, cols, n_moves, phase, tables, heap[1], heap[2], counters[SIZE], out_cells,
+    e, latest = _sent_by(t, rows, cols, n_moves, arrival, tables, heap[1], heap[2], counters[SIZE], out_cells,
                          out_sent, 0, -np.inf)  # fmt: skip
-    e, latest = _sent_by(t, rows, cols, n_moves, phase, tables, smoulder[1], smoulder[2], counters[SMOULDERING],
+    e, latest = _sent_by(t, rows, cols, n_moves, arrival, tables, smoulder[1], smoulder[2], counters[SMOULDERING],
                          out_cells, out_sent, e, latest)  # fmt: skip
     return latest
 
@@ -564,28 +579,28 @@ def _compiled(n_moves: int) -> Front:
     fingerprint = _tables_fingerprint(n_moves)
 
     @njit(**_JIT)
-    def ignite_cell(cell, t, rows, cols, arrival, phase, classes, tables, heap, smoulder, counters):
+    def ignite_cell(cell, t, rows, cols, arrival, classes, tables, heap, smoulder, counters):
         fingerprint  # noqa: B018 - a free variable: part of numba's cache key (see above)
-        _ignite_cell(cell, t, rows, cols, n_moves, arrival, phase, classes, tables, heap, smoulder, counters)
+        _ignite_cell(cell, t, rows, cols, n_moves, arrival, classes, tables, heap, smoulder, counters)
 
     @njit(**_JIT)
-    def run_events(t_limit, at_least_one, rows, cols, arrival, phase, classes, tables, heap, smoulder, counters,
+    def run_events(t_limit, at_least_one, rows, cols, arrival, classes, tables, heap, smoulder, counters,
                    result):  # fmt: skip
         fingerprint  # noqa: B018
-        return _run_events(t_limit, at_least_one, rows, cols, n_moves, arrival, phase, classes, tables, heap,
+        return _run_events(t_limit, at_least_one, rows, cols, n_moves, arrival, classes, tables, heap,
                            smoulder, counters, result)  # fmt: skip
 
     @njit(**_JIT)
-    def change_rates(t_change, distances, old_tables, new_tables, rows, cols, arrival, phase, heap, smoulder,
+    def change_rates(t_change, distances, old_tables, new_tables, rows, cols, arrival, heap, smoulder,
                      new_heap, new_smoulder, cells, counters, marks):  # fmt: skip
         fingerprint  # noqa: B018
-        _change_rates(t_change, distances, old_tables, new_tables, rows, cols, n_moves, arrival, phase, heap,
+        _change_rates(t_change, distances, old_tables, new_tables, rows, cols, n_moves, arrival, heap,
                       smoulder, new_heap, new_smoulder, cells, counters, marks)  # fmt: skip
 
     @njit(**_JIT)
-    def messages_sent(t, rows, cols, phase, tables, heap, smoulder, counters, out_cells, out_sent):
+    def messages_sent(t, rows, cols, arrival, tables, heap, smoulder, counters, out_cells, out_sent):
         fingerprint  # noqa: B018
-        return _messages_sent(t, rows, cols, n_moves, phase, tables, heap, smoulder, counters, out_cells, out_sent)
+        return _messages_sent(t, rows, cols, n_moves, arrival, tables, heap, smoulder, counters, out_cells, out_sent)
 
     return Front(ignite_cell, run_events, change_rates, messages_sent)
 

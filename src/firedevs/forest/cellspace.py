@@ -28,7 +28,8 @@ from firedevs.forest.scenario import Scenario
 
 
 class TimePrecision(enum.Enum):
-    """How arrival times are stored per cell: float64 (9 bytes per cell of state) or float32 (5)."""
+    """How each cell's slot (its arrival time, ``_front``) is stored: float64 (8 bytes per cell of
+    state) or float32 (4)."""
 
     FLOAT64 = "float64"
     FLOAT32 = "float32"
@@ -39,7 +40,7 @@ class CellSpaceState:
     force and the front (a heap and a list of smouldering cells, see ``_front``)."""
 
     __slots__ = (
-        "rows", "cols", "n_moves", "front", "landscape_rates", "weather_index", "times", "phase", "classes",
+        "rows", "cols", "n_moves", "front", "landscape_rates", "weather_index", "slots", "classes",
         "tables", "heap", "smoulder", "counters", "marks", "clock", "result",
     )  # fmt: skip
 
@@ -61,11 +62,10 @@ class CellSpaceState:
         # of that change): no spread until the Rothermel model's first table comes.
         self.tables = (landscape_rates.distances_m, np.zeros((count, moves)), np.zeros((0, moves)),
                        np.zeros(0, _done_bits(moves)), 0.0)  # fmt: skip
-        # Per cell: its arrival time once ignited; while unburned, the earliest message known to be on
-        # its way to it (``_front._claim``), or NaN.
-        self.times = np.full(rows * cols, np.nan, dtype=np.dtype(precision.value))
-        self.phase = np.zeros(rows * cols, dtype=np.uint8)
-        self.phase[landscape_rates.nonflammable()] = _front.NONFLAMMABLE
+        # Per cell: its arrival time once ignited; while unburned, minus the earliest message known to
+        # be on its way to it (``_front._claim``), or NaN; -inf if nonflammable.
+        self.slots = np.full(rows * cols, np.nan, dtype=np.dtype(precision.value))
+        self.slots[landscape_rates.nonflammable()] = _front.NONFLAMMABLE
         self.counters = np.zeros(_front.COUNTERS, dtype=np.int64)
         self.marks = np.full(1, -math.inf)  # latest time a smouldering cell turned to Ash
         self.result = np.zeros(2)
@@ -77,9 +77,25 @@ class CellSpaceState:
     @property
     def arrival(self) -> np.ndarray:
         """Arrival times (s) per cell, NaN where never ignited: a copy, in the precision of the state."""
-        arrival = self.times.copy()
-        arrival[self.phase < _front.BURNING] = np.nan
-        return arrival
+        return self.read()[0]
+
+    def read(self) -> tuple[np.ndarray, np.ndarray]:
+        """(arrival times (s) per cell, NaN where never ignited, in the precision of the state;
+        whether each cell has been ignited, burning or Ash): new arrays."""
+        arrival = np.empty_like(self.slots)
+        ignited = np.empty(self.slots.shape, dtype=np.bool_)
+        _front.read_slots(self.slots, arrival, ignited)
+        return arrival, ignited
+
+    @property
+    def nonflammable(self) -> np.ndarray:
+        """Which cells are nonflammable (a new boolean array)."""
+        return self.slots == _front.NONFLAMMABLE
+
+    @property
+    def ignited_count(self) -> int:
+        """Cells ignited so far."""
+        return int(self.counters[_front.IGNITED])
 
     @property
     def size(self) -> int:
@@ -115,7 +131,7 @@ class CellSpaceState:
         setattr(self, which, tuple(arrays))
 
     def settle(self, time_s: float) -> None:
-        _front.settle(time_s, self.phase, self.smoulder, self.counters, self.marks)
+        _front.settle(time_s, self.smoulder, self.counters, self.marks)
 
     @property
     def next_event_s(self) -> float:
@@ -126,7 +142,7 @@ class CellSpaceState:
             raise InvalidInputError(f"ignition time: the atomic form's times start at 0 s, got {time_s!r}")
         if self.size + 1 > self.heap[0].shape[0] or self.counters[_front.SMOULDERING] + 1 > self.smoulder[0].shape[0]:
             self.make_room(-math.inf)
-        self.front.ignite_cell(cell, time_s, self.rows, self.cols, self.times, self.phase, self.classes,
+        self.front.ignite_cell(cell, time_s, self.rows, self.cols, self.slots, self.classes,
                                self.tables, self.heap, self.smoulder, self.counters)  # fmt: skip
 
     def run(self, t_limit: float, at_least_one: bool) -> tuple[int, float]:
@@ -134,7 +150,7 @@ class CellSpaceState:
         sent, last = 0, -math.inf
         while True:
             status = self.front.run_events(
-                t_limit, at_least_one and sent == 0, self.rows, self.cols, self.times, self.phase,
+                t_limit, at_least_one and sent == 0, self.rows, self.cols, self.slots,
                 self.classes, self.tables, self.heap, self.smoulder, self.counters, self.result,
             )  # fmt: skip
             if self.result[0]:
@@ -160,8 +176,8 @@ class CellSpaceState:
         for which in ("heap", "smoulder"):
             if getattr(self, which)[0].shape[0] < burning:
                 self._grow(which, burning)
-        self.front.change_rates(time_s, table.distances_m, self.tables, new_tables, self.rows, self.cols, self.times,
-                                self.phase, self.heap, self.smoulder, self.heap, self.smoulder,
+        self.front.change_rates(time_s, table.distances_m, self.tables, new_tables, self.rows, self.cols, self.slots,
+                                self.heap, self.smoulder, self.heap, self.smoulder,
                                 np.empty(burning, np.int64), self.counters, self.marks)  # fmt: skip
         self.tables = new_tables
         self.weather_index = weather_index
@@ -173,7 +189,7 @@ class CellSpaceState:
         self.settle(time_s)
         burning = self.burning
         cells, sent = np.empty(burning, dtype=np.int64), np.empty(burning, dtype=np.int64)
-        latest = self.front.messages_sent(time_s, self.rows, self.cols, self.phase, self.tables, self.heap,
+        latest = self.front.messages_sent(time_s, self.rows, self.cols, self.slots, self.tables, self.heap,
                                           self.smoulder, self.counters, cells, sent)  # fmt: skip
         return cells, sent, float(latest)
 
@@ -190,11 +206,11 @@ class CellSpaceState:
         return int(self.counters[_front.LARGEST])
 
     def model_nbytes(self) -> int:
-        """Bytes of the arrays the state owns: per-cell arrival and phase, the front (with the
+        """Bytes of the arrays the state owns: the cells' slots, the front (with the
         distances kept at a weather change). Not the class index (the landscape's layer as the
         model reads it) nor the rates, a view of the landscape's table, which the Rothermel model
         holds; the front divides each distance by its rate when it needs a departure."""
-        arrays = [self.times, self.phase, *self.tables[2:4], *self.heap, *self.smoulder, self.counters, self.marks]
+        arrays = [self.slots, *self.tables[2:4], *self.heap, *self.smoulder, self.counters, self.marks]
         return sum(array.nbytes for array in arrays if array.base is None)
 
 

@@ -13,7 +13,6 @@ import numpy as np
 
 from firedevs.devs import INFINITY, Coupled, Simulator
 from firedevs.fire import FuelMoisture, Neighbourhood
-from firedevs.forest import _front
 from firedevs.forest.cell import Ash, Burning, ForestCellSpace, Nonflammable, build_coupled_model
 from firedevs.forest.cellspace import CellSpaceState, ForestCellSpaceAtomic, TimePrecision, build_atomic_model
 from firedevs.forest.result import CellPhase, FireResult, burning_phase
@@ -97,10 +96,10 @@ class _AtomicReader:
         """The map at ``time_s``, the time the simulation has reached: a burning cell's sub-phase
         counts the messages it has sent by then (the front skips those to burning neighbours)."""
         state = self.state
-        cells, sent, _ = state.messages_sent(time_s)  # first: it settles the cells that turned to Ash
-        phases = np.zeros(state.phase.shape, dtype=np.uint8)
-        phases[state.phase == _front.NONFLAMMABLE] = CellPhase.NONFLAMMABLE
-        phases[state.phase == _front.ASH] = CellPhase.ASH
+        cells, sent, _ = state.messages_sent(time_s)  # the burning cells; the other ignited ones are Ash
+        phases = np.zeros(state.slots.shape, dtype=np.uint8)
+        phases[state.nonflammable] = CellPhase.NONFLAMMABLE
+        phases[state.read()[1]] = CellPhase.ASH
         phases[cells] = self.burning_by_sent[sent]
         return phases
 
