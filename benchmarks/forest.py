@@ -8,9 +8,9 @@ event remains; every cell burns.
 
 - ``bytes``: ``firedevs.forest.run.measure_model_bytes`` (tracemalloc peak from before building to
   the end of the simulation, less the baseline, numba compilation excluded by ``warm_up``) divided
-  by the cells; for the atomic form also the state's own arrays (``CellSpaceState``: arrival and
-  phase, 9 bytes per cell with float64 times, 5 with float32) and ``model_nbytes`` (with the
-  front's queues), from an untraced run after the traced one;
+  by the cells; for the atomic form also the state's own arrays (``CellSpaceState``: one slot per
+  cell, 8 bytes with float64 times, 4 with float32) and ``model_nbytes`` (with the front), from an
+  untraced run after the traced one;
 - ``time``: ``firedevs.forest.run.simulate`` untraced; ignitions per second = ignited cells /
   ``simulate_s`` (median of ``--repeat`` processes); RSS growth = peak resident set after the run
   less the resident set before it (coarse: allocator and page granularity, and it reads 0 when the

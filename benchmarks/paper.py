@@ -100,6 +100,8 @@ def measure_all(quick: bool, budget_gib: float) -> dict[str, Any]:
     grids: dict[str, dict[int, dict[str, Any]]] = {form: {} for form in FORMS}
     for form, rows in (("coupled", PAPER_ROWS), ("atomic", PAPER_ROWS), ("atomic", BIG_ROWS), ("coupled", coupled_big)):
         grids[form][rows] = _measure_grid(form, rows)
+    # The atomic form's compact precision at 60 x 60 too (a float32 slot per cell): its own ratio row.
+    atomic32_60 = measure_one("bytes", "atomic", PAPER_ROWS, "float32", 600.0)
     maxima: dict[str, Any] = {}
     if quick:
         # Float32 for the atomic form's maximum: the bytes run of 600 x 600 in that precision.
@@ -121,6 +123,7 @@ def measure_all(quick: bool, budget_gib: float) -> dict[str, Any]:
         "memory_budget_gib": budget_gib,
         "coupled_big_rows": coupled_big,
         "grids": {form: {str(rows): value for rows, value in by_rows.items()} for form, by_rows in grids.items()},
+        "atomic_float32_60": atomic32_60,
         "maxima": maxima,
         "notes": notes,
         "loadavg_before": loadavg_before,
@@ -142,6 +145,8 @@ def summary(measured: dict[str, Any]) -> dict[str, Any]:
         "bytes_per_cell_atomic_rows": BIG_ROWS,
         "bytes_per_cell_coupled_60": c60["bytes"]["bytes_per_cell"],
         "bytes_per_cell_atomic_60": a60["bytes"]["bytes_per_cell"],
+        "bytes_per_cell_atomic_60_float32": measured["atomic_float32_60"]["bytes_per_cell"],
+        "memory_ratio_60_float32": c60["bytes"]["bytes_per_cell"] / measured["atomic_float32_60"]["bytes_per_cell"],
         "max_cells_coupled": measured["maxima"]["coupled"]["cells"],
         "max_cells_atomic": measured["maxima"]["atomic"]["cells"],
         "max_cells_measured": not measured["quick"],
@@ -186,6 +191,7 @@ def format_tables(measured: dict[str, Any], command: str) -> str:
         rows_1.append([f"Used memory [MB] for {big} x {big} cells", memory("coupled", big), "", "", ""])
     ratio_rows = [
         ["memory, coupled / atomic, 60 x 60 (model bytes)", f"{s['memory_ratio_60']:.1f}", "7.1"],
+        ["the same, the atomic form with float32 times", f"{s['memory_ratio_60_float32']:.1f}", "-"],
         ["time, coupled / atomic, 60 x 60 (simulate_s)", f"{s['time_ratio_60']:.1f}", "8.15"],
         [f"bytes per cell: coupled {big} x {big}, atomic 600 x 600",
          f"{s['bytes_per_cell_coupled']:.0f} / {s['bytes_per_cell_atomic']:.1f}", "-"],

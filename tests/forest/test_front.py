@@ -195,20 +195,28 @@ def test_site_classes_are_the_distinct_triples_of_the_flammable_cells() -> None:
     np.testing.assert_allclose(rates.rates_mps[0, 1], fire.neighbour_rates(), rtol=1e-12, atol=0)
 
 
+def test_nonflammable_cells_are_marked_chunk_by_chunk(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The state marks the nonflammable cells' slots a chunk of cells at a time (no byte per cell beside
+    them): with chunks of 7 cells on a 23 x 31 patchwork with roads, exactly the landscape's nonflammable
+    cells read so. Catches chunks that skip or repeat cells at their edges."""
+    monkeypatch.setattr("firedevs.forest.rates._CHUNK_CELLS", 7)
+    scenario = patchwork_scenario(5, 23, 31, weather=(WeatherEntry(0.0, 1.0, 0.0),), ignitions=(Ignition(0, 0, 0.0),))
+    state = CellSpaceState(scenario, landscape_rates(scenario), TimePrecision.FLOAT32)
+    expected = scenario.landscape.nonflammable().ravel()
+    assert 50 < expected.sum() < expected.size
+    np.testing.assert_array_equal(state.nonflammable, expected)
+    assert np.isnan(state.slots[~expected]).all()
+
+
 # --- The 16 and 24 neighbourhoods against the oracle ----------------------------------------------------
 
 LARGER = pytest.mark.parametrize("neighbourhood", [Neighbourhood.KNIGHT_16, Neighbourhood.SQUARE_24],
                                  ids=lambda n: str(int(n)))  # fmt: skip
 
 
-def _weather(*entries: tuple[float, float, float]) -> tuple[WeatherEntry, ...]:
-    return tuple(WeatherEntry(*entry) for entry in entries)
-
-
 def _on(land: Landscape, weather: tuple[WeatherEntry, ...], ignitions: tuple[Ignition, ...],
         neighbourhood: Neighbourhood) -> Scenario:  # fmt: skip
-    return Scenario(name="front-k", moisture=landscapes.MOISTURE, weather=weather, ignitions=ignitions,
-                    landscape=land, neighbourhood=neighbourhood)  # fmt: skip
+    return replace(landscapes.on_landscape(land, weather, ignitions), neighbourhood=neighbourhood)
 
 
 @LARGER
@@ -217,7 +225,7 @@ def test_larger_neighbourhoods_on_a_patchwork_with_wind_shifts(neighbourhood: Ne
     three times while the fire burns."""
     land = landscapes.landscape(36, 40, 5.0, np.random.default_rng(1612), codes=(1, 3, 8, 10, 102, 145, 165, 189),
                                 patches=14, max_slope_deg=45.0)  # fmt: skip
-    scenario = _on(land, _weather((0.0, 2.0, 0.0), (400.0, 5.0, 100.0), (1000.0, 1.0, 250.0), (1800.0, 3.0, 330.0)),
+    scenario = _on(land, landscapes.weather_entries((0.0, 2.0, 0.0), (400.0, 5.0, 100.0), (1000.0, 1.0, 250.0), (1800.0, 3.0, 330.0)),
                    (Ignition(18, 20, 0.0),), neighbourhood)  # fmt: skip
     assert_heterogeneous(scenario)
     assert_changes_mid_fire(assert_matches_oracle(scenario, Form.ATOMIC), scenario)
@@ -231,7 +239,7 @@ def test_larger_neighbourhoods_with_roads_holes_and_several_ignitions(neighbourh
                                 holes=4)  # fmt: skip
     cells = landscapes.flammable_cells(land)
     ignitions = (Ignition(*cells[100], 0.0), Ignition(*cells[1500], 300.0), Ignition(*cells[900], 900.0))
-    scenario = _on(land, _weather((0.0, 2.0, 300.0), (300.0, 6.0, 30.0), (900.0, 1.0, 180.0)), ignitions,
+    scenario = _on(land, landscapes.weather_entries((0.0, 2.0, 300.0), (300.0, 6.0, 30.0), (900.0, 1.0, 180.0)), ignitions,
                    neighbourhood)  # fmt: skip
     assert_heterogeneous(scenario)
     assert_changes_mid_fire(assert_matches_oracle(scenario, Form.ATOMIC), scenario)
@@ -241,7 +249,7 @@ def test_larger_neighbourhoods_with_roads_holes_and_several_ignitions(neighbourh
 def test_larger_neighbourhoods_on_steep_terrain_in_percent(neighbourhood: Neighbourhood) -> None:
     land = landscapes.landscape(30, 34, 10.0, np.random.default_rng(7), codes=(2, 165), patches=4,
                                 max_slope_deg=70.0, slope_units=SlopeUnits.PERCENT)  # fmt: skip
-    scenario = _on(land, _weather((0.0, 1.5, 45.0), (900.0, 4.0, 200.0)), (Ignition(15, 17, 0.0),), neighbourhood)
+    scenario = _on(land, landscapes.weather_entries((0.0, 1.5, 45.0), (900.0, 4.0, 200.0)), (Ignition(15, 17, 0.0),), neighbourhood)
     assert_heterogeneous(scenario)
     assert_matches_oracle(scenario, Form.ATOMIC)
 
@@ -272,7 +280,7 @@ def test_a_diagonal_line_stops_the_larger_neighbourhoods(neighbourhood: Neighbou
             fuel[i, i + 1] = 91
     flat = np.zeros((side, side))
     land = Landscape(fuel=fuel, slope=flat, aspect_deg=flat, slope_units=SlopeUnits.DEGREES, cell_size_m=1.0)
-    scenario = _on(land, _weather((0.0, 4.0, 45.0)), (Ignition(3, 15, 0.0),), neighbourhood)
+    scenario = _on(land, landscapes.weather_entries((0.0, 4.0, 45.0)), (Ignition(3, 15, 0.0),), neighbourhood)
     arrival = assert_matches_oracle(scenario, Form.ATOMIC)
     rows, cols = np.indices((side, side))
     beyond, this_side = cols < rows, cols > rows + 1
@@ -290,7 +298,7 @@ def oracle_messages_sent(scenario: Scenario, time_s: float) -> tuple[dict[int, i
     rows, cols, side = land.rows, land.cols, land.cell_size_m
     blocked = land.nonflammable()
     arrival = oracle_arrival_times(scenario)
-    rates = rates_by_weather(scenario)
+    rates = rates_bylandscapes.weather_entries(scenario)
     changes = [weather.time_s for weather in scenario.weather]
     offsets = moves(scenario.neighbourhood)
     sent_by_cell, nearest = {}, math.inf
@@ -321,7 +329,7 @@ def test_messages_sent_across_a_weather_change(neighbourhood: Neighbourhood) -> 
     since the neighbour it reached is burning already (checked: with that mutation this test fails)."""
     land = landscapes.landscape(30, 30, 5.0, np.random.default_rng(31), codes=(1, 3, 102, 122), patches=8,
                                 max_slope_deg=30.0, holes=3)  # fmt: skip
-    scenario = _on(land, _weather((0.0, 3.0, 200.0), (150.0, 1.0, 80.0)), (Ignition(15, 15, 0.0),), neighbourhood)
+    scenario = _on(land, landscapes.weather_entries((0.0, 3.0, 200.0), (150.0, 1.0, 80.0)), (Ignition(15, 15, 0.0),), neighbourhood)
     time_s = 260.0
     expected, nearest = oracle_messages_sent(scenario, time_s)
     assert nearest > 1e-6 * time_s  # no departure within rounding of the time looked at
@@ -369,7 +377,7 @@ def test_an_ignition_at_minus_zero_is_at_zero_and_a_negative_time_is_refused() -
     neighbours unlit. A negative time would read as a claim, or as a kept row of a weather change."""
     scenario = BUILTIN_SCENARIOS["paper-60"]  # its igniter is not built: the state is driven directly
     state = CellSpaceState(scenario, landscape_rates(scenario), TimePrecision.FLOAT64)
-    state.change_weather(0.0, 0)
+    state.changelandscapes.weather_entries(0.0, 0)
     state.ignite(30 * 60 + 30, -0.0)
     state.run(math.inf, at_least_one=False)
     arrival = state.arrival

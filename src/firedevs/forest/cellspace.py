@@ -65,7 +65,7 @@ class CellSpaceState:
         # Per cell: its arrival time once ignited; while unburned, minus the earliest message known to
         # be on its way to it (``_front._claim``), or NaN; -inf if nonflammable.
         self.slots = np.full(rows * cols, np.nan, dtype=np.dtype(precision.value))
-        self.slots[landscape_rates.nonflammable()] = _front.NONFLAMMABLE
+        landscape_rates.mark_nonflammable(self.slots, _front.NONFLAMMABLE)
         self.counters = np.zeros(_front.COUNTERS, dtype=np.int64)
         self.marks = np.full(1, -math.inf)  # latest time a smouldering cell turned to Ash
         self.result = np.zeros(2)

@@ -81,11 +81,17 @@ class LandscapeRates:
     def class_count(self) -> int:
         return int(self.fuel_code.shape[0])
 
-    def nonflammable(self) -> np.ndarray:
-        """Flat boolean array: True for the nonflammable cells."""
+    def mark_nonflammable(self, out: np.ndarray, value: float) -> None:
+        """Write ``value`` into the flat per-cell array ``out`` at the nonflammable cells, a chunk of
+        cells at a time: no temporary of a byte per cell beside the model's own arrays."""
         if self.classes.strides == (0,):
-            return np.full(self.classes.shape, int(self.classes[0]) == self.no_class)
-        return self.classes == self.no_class
+            if self.classes.size and int(self.classes[0]) == self.no_class:
+                out[:] = value
+            return
+        for start in range(0, self.classes.size, _CHUNK_CELLS):
+            stop = start + _CHUNK_CELLS
+            part = out[start:stop]
+            part[self.classes[start:stop] == self.no_class] = value
 
 
 def _slope_deg(landscape: Landscape, slope: np.ndarray) -> np.ndarray:
