@@ -207,7 +207,7 @@ def test_heterogeneous_scenarios_exercise_every_feature() -> None:
     def collect(scenario: Scenario) -> None:
         rates = landscape_rates(scenario)
         seen["classes"] |= rates.class_count > 3
-        seen["nonflammable"] |= bool(rates.nonflammable().any())
+        seen["nonflammable"] |= bool(scenario.landscape.nonflammable().any())
         seen["no spread"] |= bool((rates.ros_max_mps == 0.0).any() and (rates.ros_max_mps > 0.0).any())
         seen["percent"] |= scenario.landscape.slope_units is SlopeUnits.PERCENT
         seen["weather change"] |= len(scenario.weather) > 1
