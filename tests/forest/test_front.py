@@ -38,6 +38,7 @@ from firedevs.forest.run import build_model, simulate
 from firedevs.forest.scenario import BUILTIN_SCENARIOS, Form, Grid, Ignition, Scenario, WeatherEntry
 from firedevs.gis import Landscape, SlopeUnits
 from tests.forest import landscapes
+from tests.forest.landscapes import weather_entries
 from tests.forest.heterogeneous import patchwork_scenario
 from tests.forest.oracle import arrival_times as oracle_arrival_times
 from tests.forest.oracle import crossed_cells, moves, rates_by_weather, travel_end_s
@@ -225,8 +226,8 @@ def test_larger_neighbourhoods_on_a_patchwork_with_wind_shifts(neighbourhood: Ne
     three times while the fire burns."""
     land = landscapes.landscape(36, 40, 5.0, np.random.default_rng(1612), codes=(1, 3, 8, 10, 102, 145, 165, 189),
                                 patches=14, max_slope_deg=45.0)  # fmt: skip
-    scenario = _on(land, landscapes.weather_entries((0.0, 2.0, 0.0), (400.0, 5.0, 100.0), (1000.0, 1.0, 250.0), (1800.0, 3.0, 330.0)),
-                   (Ignition(18, 20, 0.0),), neighbourhood)  # fmt: skip
+    weather = weather_entries((0.0, 2.0, 0.0), (400.0, 5.0, 100.0), (1000.0, 1.0, 250.0), (1800.0, 3.0, 330.0))
+    scenario = _on(land, weather, (Ignition(18, 20, 0.0),), neighbourhood)
     assert_heterogeneous(scenario)
     assert_changes_mid_fire(assert_matches_oracle(scenario, Form.ATOMIC), scenario)
 
@@ -239,7 +240,7 @@ def test_larger_neighbourhoods_with_roads_holes_and_several_ignitions(neighbourh
                                 holes=4)  # fmt: skip
     cells = landscapes.flammable_cells(land)
     ignitions = (Ignition(*cells[100], 0.0), Ignition(*cells[1500], 300.0), Ignition(*cells[900], 900.0))
-    scenario = _on(land, landscapes.weather_entries((0.0, 2.0, 300.0), (300.0, 6.0, 30.0), (900.0, 1.0, 180.0)), ignitions,
+    scenario = _on(land, weather_entries((0.0, 2.0, 300.0), (300.0, 6.0, 30.0), (900.0, 1.0, 180.0)), ignitions,
                    neighbourhood)  # fmt: skip
     assert_heterogeneous(scenario)
     assert_changes_mid_fire(assert_matches_oracle(scenario, Form.ATOMIC), scenario)
@@ -249,7 +250,8 @@ def test_larger_neighbourhoods_with_roads_holes_and_several_ignitions(neighbourh
 def test_larger_neighbourhoods_on_steep_terrain_in_percent(neighbourhood: Neighbourhood) -> None:
     land = landscapes.landscape(30, 34, 10.0, np.random.default_rng(7), codes=(2, 165), patches=4,
                                 max_slope_deg=70.0, slope_units=SlopeUnits.PERCENT)  # fmt: skip
-    scenario = _on(land, landscapes.weather_entries((0.0, 1.5, 45.0), (900.0, 4.0, 200.0)), (Ignition(15, 17, 0.0),), neighbourhood)
+    weather = weather_entries((0.0, 1.5, 45.0), (900.0, 4.0, 200.0))
+    scenario = _on(land, weather, (Ignition(15, 17, 0.0),), neighbourhood)
     assert_heterogeneous(scenario)
     assert_matches_oracle(scenario, Form.ATOMIC)
 
@@ -280,7 +282,7 @@ def test_a_diagonal_line_stops_the_larger_neighbourhoods(neighbourhood: Neighbou
             fuel[i, i + 1] = 91
     flat = np.zeros((side, side))
     land = Landscape(fuel=fuel, slope=flat, aspect_deg=flat, slope_units=SlopeUnits.DEGREES, cell_size_m=1.0)
-    scenario = _on(land, landscapes.weather_entries((0.0, 4.0, 45.0)), (Ignition(3, 15, 0.0),), neighbourhood)
+    scenario = _on(land, weather_entries((0.0, 4.0, 45.0)), (Ignition(3, 15, 0.0),), neighbourhood)
     arrival = assert_matches_oracle(scenario, Form.ATOMIC)
     rows, cols = np.indices((side, side))
     beyond, this_side = cols < rows, cols > rows + 1
@@ -298,7 +300,7 @@ def oracle_messages_sent(scenario: Scenario, time_s: float) -> tuple[dict[int, i
     rows, cols, side = land.rows, land.cols, land.cell_size_m
     blocked = land.nonflammable()
     arrival = oracle_arrival_times(scenario)
-    rates = rates_bylandscapes.weather_entries(scenario)
+    rates = rates_by_weather(scenario)
     changes = [weather.time_s for weather in scenario.weather]
     offsets = moves(scenario.neighbourhood)
     sent_by_cell, nearest = {}, math.inf
@@ -329,7 +331,8 @@ def test_messages_sent_across_a_weather_change(neighbourhood: Neighbourhood) -> 
     since the neighbour it reached is burning already (checked: with that mutation this test fails)."""
     land = landscapes.landscape(30, 30, 5.0, np.random.default_rng(31), codes=(1, 3, 102, 122), patches=8,
                                 max_slope_deg=30.0, holes=3)  # fmt: skip
-    scenario = _on(land, landscapes.weather_entries((0.0, 3.0, 200.0), (150.0, 1.0, 80.0)), (Ignition(15, 15, 0.0),), neighbourhood)
+    weather = weather_entries((0.0, 3.0, 200.0), (150.0, 1.0, 80.0))
+    scenario = _on(land, weather, (Ignition(15, 15, 0.0),), neighbourhood)
     time_s = 260.0
     expected, nearest = oracle_messages_sent(scenario, time_s)
     assert nearest > 1e-6 * time_s  # no departure within rounding of the time looked at
@@ -377,7 +380,7 @@ def test_an_ignition_at_minus_zero_is_at_zero_and_a_negative_time_is_refused() -
     neighbours unlit. A negative time would read as a claim, or as a kept row of a weather change."""
     scenario = BUILTIN_SCENARIOS["paper-60"]  # its igniter is not built: the state is driven directly
     state = CellSpaceState(scenario, landscape_rates(scenario), TimePrecision.FLOAT64)
-    state.changelandscapes.weather_entries(0.0, 0)
+    state.change_weather(0.0, 0)
     state.ignite(30 * 60 + 30, -0.0)
     state.run(math.inf, at_least_one=False)
     arrival = state.arrival
