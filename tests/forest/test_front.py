@@ -205,7 +205,7 @@ def test_nonflammable_cells_are_marked_chunk_by_chunk(monkeypatch: pytest.Monkey
     state = CellSpaceState(scenario, landscape_rates(scenario), TimePrecision.FLOAT32)
     expected = scenario.landscape.nonflammable().ravel()
     assert 50 < expected.sum() < expected.size
-    np.testing.assert_array_equal(state.nonflammable, expected)
+    np.testing.assert_array_equal(state.slots == _front.NONFLAMMABLE, expected)
     assert np.isnan(state.slots[~expected]).all()
 
 
@@ -367,11 +367,25 @@ def test_a_cells_slot_says_unburned_ignited_or_nonflammable(dtype: type) -> None
     slots = np.array([np.nan, -0.0, -3.5, 0.0, 2.5, -np.inf], dtype=dtype)
     unburned = [True, True, True, False, False, False]
     assert [bool(_front._unburned(slot)) for slot in slots] == unburned
-    arrival, ignited = np.empty_like(slots), np.empty(slots.shape, np.bool_)
-    _front.read_slots(slots, arrival, ignited)
-    assert ignited.tolist() == [False, False, False, True, True, False]
+    phases = np.empty(slots.shape, np.uint8)
+    _front.settled_phases(slots, phases, 0, 1, 7)
+    assert phases.tolist() == [0, 0, 0, 7, 7, 1]
+    arrival = np.empty_like(slots)
+    _front.arrival_times(slots, arrival)
     np.testing.assert_array_equal(arrival, np.array([np.nan] * 3 + [0.0, 2.5, np.nan], dtype=dtype))
     assert not np.signbit(arrival[3])
+
+
+def test_a_claim_beyond_float32s_range_is_not_recorded() -> None:
+    """A claim is stored negated; in float32 a departure above 3.4e38 s would round to -inf, the
+    nonflammable mark, and the cell would never burn. Catches a claim stored without that check: the
+    message is kept but no claim recorded (a claim only drops later messages, so none keeps it exact)."""
+    slots = np.full(1, np.nan, dtype=np.float32)
+    assert _front._claim(0, 1e39, slots) and np.isnan(slots[0])
+    assert _front._claim(0, 5.0, slots) and slots[0] == -5.0
+    assert not _front._claim(0, 6.0, slots) and slots[0] == -5.0  # a later message is dropped
+    slots64 = np.full(1, np.nan)
+    assert _front._claim(0, 0.0, slots64) and np.signbit(slots64[0]) and _front._unburned(slots64[0])
 
 
 def test_an_ignition_at_minus_zero_is_at_zero_and_a_negative_time_is_refused() -> None:

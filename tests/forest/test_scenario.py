@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import math
 import tomllib
 from pathlib import Path
 
@@ -24,6 +25,7 @@ from firedevs.forest.scenario import (
     scenario_from_dict,
     scenario_to_toml,
 )
+from firedevs.forest.run import simulate
 
 # A valid 20 x 20 scenario; each bad case below changes one line of it.
 VALID = """\
@@ -323,6 +325,19 @@ def test_constructor_normalises() -> None:
     assert scenario.nonflammable == ((1, 2), (5, 5))
     assert scenario.report_times_s == (1.0, 2.0)
     hash(scenario)  # usable as a cache key
+
+
+@pytest.mark.parametrize("form", Form, ids=lambda f: f.value)
+def test_a_time_of_minus_zero_is_read_as_zero(form: Form) -> None:
+    """-0.0 passes ``>= 0``; read as given, the coupled form reported an arrival of -0.0 where the
+    atomic form, whose slots keep -0.0 for a claim at 0 s, reports 0.0 (their CSV and GeoTIFF outputs
+    differed). Catches a scenario that keeps the sign of a zero time."""
+    scenario = dataclasses.replace(base(), ignitions=[Ignition(1, 1, -0.0)], weather=[WeatherEntry(-0.0, 1, 0)],
+                                   report_times_s=[-0.0])  # fmt: skip
+    times = (scenario.ignitions[0].time_s, scenario.weather[0].time_s, scenario.report_times_s[0])
+    assert times == (0.0, 0.0, 0.0) and not any(math.copysign(1.0, t) < 0 for t in times)
+    arrival = simulate(dataclasses.replace(scenario, until_s=1.0), form).arrival_time_s[1, 1]
+    assert arrival == 0.0 and math.copysign(1.0, arrival) > 0
 
 
 # --- Built-ins -------------------------------------------------------------------------------------------

@@ -38,7 +38,7 @@ neighbour and only re-key the cell.
 
 Most of those are cut by *claims* (``_claim``), Dijkstra's tentative distances kept in the slot
 an unburned cell has for its arrival time: a message is kept as useful only when no kept message
-reaches its target earlier, and the earliest kept is written in the target's slot (NaN: none). A
+reaches its target earlier, and the earliest kept is written, negated, in the target's slot (NaN: none). A
 message dropped so would have found its target burning (the earliest one, never dropped, lights it
 first), so the fire is the same to the bit; a cell then leaves the heap as soon as its remaining
 messages are all beaten. Measured (docs/performance.md): 1.5 times the ignitions per CPU second on
@@ -152,20 +152,32 @@ def _prefetch(typingctx, array, index):
 
 
 @njit(**_INLINE)
+def _ignited(slot):
+    """Whether a cell whose slot holds ``slot`` has been ignited (burning or Ash): an arrival time, >= 0
+    with the sign bit clear (-0.0 is a claim at 0 s)."""
+    return slot > 0.0 or (slot == 0.0 and not np.signbit(slot))
+
+
+@njit(**_INLINE)
 def _unburned(slot):
     """Whether a cell whose slot holds ``slot`` is unburned (NaN, or a claim: negative, or -0.0)."""
-    return not (slot > 0.0 or (slot == 0.0 and not np.signbit(slot))) and slot != NONFLAMMABLE
+    return not _ignited(slot) and slot != NONFLAMMABLE
 
 
 @njit(**_JIT)
-def read_slots(slots, arrival, ignited):
-    """From the cells' slots: ``arrival`` (of the slots' dtype) their arrival times, NaN where not
-    ignited; ``ignited`` (bool) whether each has been ignited (burning or Ash). One pass, no temporaries."""
+def arrival_times(slots, arrival):
+    """``arrival`` (of the slots' dtype): the cells' arrival times, NaN where not ignited."""
+    for j in range(slots.shape[0]):
+        arrival[j] = slots[j] if _ignited(slots[j]) else np.nan
+
+
+@njit(**_JIT)
+def settled_phases(slots, phases, unburned, nonflammable, ignited):
+    """``phases`` (uint8): per cell ``unburned``, ``nonflammable`` or ``ignited`` (burning or Ash) as its
+    slot says, in one pass; the caller then writes the burning cells' own phases (``messages_sent``)."""
     for j in range(slots.shape[0]):
         slot = slots[j]
-        lit = slot > 0.0 or (slot == 0.0 and not np.signbit(slot))
-        ignited[j] = lit
-        arrival[j] = slot if lit else np.nan
+        phases[j] = ignited if _ignited(slot) else (nonflammable if slot == NONFLAMMABLE else unburned)
 
 
 @njit(**_INLINE)
@@ -187,7 +199,8 @@ def _departure(i, k, ref, tables):
 @njit(**_INLINE)
 def _kept_row(ref):
     """The row of the kept distances of an entry whose ``ref`` is negative, -1 - row. An entry's ``ref``
-    is either its cell's t_ref, a time >= 0 (``CellSpaceState.ignite`` checks it), or, for a cell
+    is either its cell's t_ref, a time >= 0 (``CellSpaceState.ignite`` checks the igniter's; the front's
+    own are departures, later than their sender's), or, for a cell
     burning at the last weather change, whose t_ref is that change's time, -1 - its row there: one
     float64 for both (exact for any row below 2^53), so that an entry holds no separate row."""
     return np.int64(-1.0 - ref)
@@ -241,27 +254,32 @@ def _open_target(row, col, i, rows, cols, n_moves, slots):
 
 
 @njit(**_INLINE)
-def _claim(neighbour, dep, arrival):
+def _claim(neighbour, dep, slots):
     """Whether a message reaching the unburned ``neighbour`` at ``dep`` (finite, >= 0) may still ignite
     it, that is whether no message kept so far reaches it earlier; if so, it is kept, and the earliest
     kept is recorded, negated, in the neighbour's slot (NaN: none), rounded up when the slot is float32.
     Exact: a message is dropped only when a kept one arrives strictly earlier, and the earliest kept
     one is never dropped (its departure is not above the recorded time), so it ignites the neighbour."""
-    known = -arrival[neighbour]
+    known = -slots[neighbour]
     if dep > known:  # False when known is NaN
         return False
     if not dep >= known:
-        arrival[neighbour] = -dep  # -0.0 for a claim at 0 s: still unburned (``_unburned``)
-        if -arrival[neighbour] < dep:
+        slots[neighbour] = -dep  # -0.0 for a claim at 0 s: still unburned (``_unburned``)
+        if -slots[neighbour] < dep:
             # float32 rounded it down (a dropped message must arrive later than the record): dep times
-            # 1 + 2^-23 is at least the next float32 above dep, whose ulp is at most dep 2^-23, so it
-            # rounds to a float32 >= dep. (np.nextafter would step in float64 and round back.)
-            arrival[neighbour] = -(dep * (1.0 + 2.0**-23))
+            # 1 + 2^-23 is at least the next float32 above dep, whose ulp is at most dep 2^-23 for a
+            # normal float32 (dep >= 2^-126 s, far below any delay), so it rounds to a float32 >= dep.
+            # (np.nextafter would step in float64 and round back.)
+            slots[neighbour] = -(dep * (1.0 + 2.0**-23))
+        if slots[neighbour] == NONFLAMMABLE:
+            # Beyond float32's range (3.4e38 s) the claim would read as nonflammable: record none (a
+            # claim only ever drops messages, so recording none keeps the fire exact).
+            slots[neighbour] = np.nan
     return True
 
 
 @njit(**_INLINE)
-def _next(cell, k, ref, t, strict, rows, cols, n_moves, tables, arrival):
+def _next(cell, k, ref, t, strict, rows, cols, n_moves, tables, slots):
     """(earliest departure after ``t``, or at ``t`` unless ``strict``, toward an unburned neighbour
     (inf if none), last departure of all (-inf if the cell has no open move)) of ``cell``, of class ``k``."""
     row = cell // cols
@@ -269,13 +287,13 @@ def _next(cell, k, ref, t, strict, rows, cols, n_moves, tables, arrival):
     useful = np.inf
     last = -np.inf
     for i in range(n_moves):
-        neighbour = _open_target(row, col, i, rows, cols, n_moves, arrival)
+        neighbour = _open_target(row, col, i, rows, cols, n_moves, slots)
         if neighbour >= 0:
             dep = _departure(i, k, ref, tables)
             if dep > last:
                 last = dep
-            if ((dep > t or (not strict and dep == t)) and dep < np.inf and _unburned(arrival[neighbour])
-                    and _claim(neighbour, dep, arrival) and dep < useful):  # fmt: skip
+            if ((dep > t or (not strict and dep == t)) and dep < np.inf and _unburned(slots[neighbour])
+                    and _claim(neighbour, dep, slots) and dep < useful):  # fmt: skip
                 useful = dep
     return useful, last
 
@@ -339,25 +357,26 @@ def _place(cell, k, ref, useful, last, t, heap, smoulder, counters):
 
 
 @njit(**_INLINE)
-def ignite(cell, t, rows, cols, n_moves, arrival, classes, tables, heap, smoulder, counters):
+def ignite(cell, t, rows, cols, n_moves, slots, classes, tables, heap, smoulder, counters):
     """Ignite ``cell`` at ``t`` (>= 0) if it is unburned (the heap and the list must have room for one entry)."""
-    if not _unburned(arrival[cell]):
+    if not _unburned(slots[cell]):
         return
-    arrival[cell] = t + 0.0  # + 0.0: an ignition at -0.0 would read as a claim (``_unburned``)
+    t = t + 0.0  # an ignition at -0.0 would read as a claim (``_unburned``), and its ref as a kept row
+    slots[cell] = t
     counters[IGNITED] += 1
     k = classes[cell]
-    useful, last = _next(cell, k, t, t, False, rows, cols, n_moves, tables, arrival)
+    useful, last = _next(cell, k, t, t, False, rows, cols, n_moves, tables, slots)
     _place(cell, k, t, useful, last, t, heap, smoulder, counters)
 
 
 @njit(**_INLINE)
-def _ignite_cell(cell, t, rows, cols, n_moves, arrival, classes, tables, heap, smoulder, counters):
+def _ignite_cell(cell, t, rows, cols, n_moves, slots, classes, tables, heap, smoulder, counters):
     """``ignite`` for the igniter's orders (called from Python)."""
-    ignite(cell, t, rows, cols, n_moves, arrival, classes, tables, heap, smoulder, counters)
+    ignite(cell, t, rows, cols, n_moves, slots, classes, tables, heap, smoulder, counters)
 
 
 @njit(**_INLINE)
-def _run_events(t_limit, at_least_one, rows, cols, n_moves, arrival, classes, tables, heap, smoulder,
+def _run_events(t_limit, at_least_one, rows, cols, n_moves, slots, classes, tables, heap, smoulder,
                counters, result):  # fmt: skip
     """Run every event before ``t_limit`` (and, with ``at_least_one``, the next one whatever its
     time). ``result`` gets [events run, time of the last]. Returns DONE, or NEED_ROOM when the heap
@@ -391,7 +410,7 @@ def _run_events(t_limit, at_least_one, rows, cols, n_moves, arrival, classes, ta
                     child = other
             ahead = h_cell[child] & _CELL_MASK
             for d in (-cols, 0, cols):
-                _prefetch(arrival, ahead + d)
+                _prefetch(slots, ahead + d)
             _prefetch(tables[1], (h_cell[child] >> _CLASS_SHIFT) * n_moves)
         row = cell // cols
         col = cell - row * cols
@@ -400,17 +419,17 @@ def _run_events(t_limit, at_least_one, rows, cols, n_moves, arrival, classes, ta
         useful = np.inf
         last = -np.inf
         for i in range(n_moves):
-            neighbour = _open_target(row, col, i, rows, cols, n_moves, arrival)
+            neighbour = _open_target(row, col, i, rows, cols, n_moves, slots)
             if neighbour >= 0:
                 dep = _departure(i, k, ref, tables)
                 if dep > last:
                     last = dep
-                if _unburned(arrival[neighbour]):
+                if _unburned(slots[neighbour]):
                     if dep == t:
                         # New entries have keys >= t: the cell being run stays at the top.
-                        ignite(neighbour, t, rows, cols, n_moves, arrival, classes, tables, heap, smoulder,
+                        ignite(neighbour, t, rows, cols, n_moves, slots, classes, tables, heap, smoulder,
                                counters)  # fmt: skip
-                    elif t < dep < np.inf and _claim(neighbour, dep, arrival) and dep < useful:
+                    elif t < dep < np.inf and _claim(neighbour, dep, slots) and dep < useful:
                         useful = dep
         if useful < np.inf:
             h_key[0] = useful
@@ -447,7 +466,7 @@ def settle(t, smoulder, counters, marks):
 
 
 @njit(**_INLINE)
-def _keep_distances(e, t_change, packed, ref, distances, rows, cols, n_moves, arrival, old_tables, new_val,
+def _keep_distances(e, t_change, packed, ref, distances, rows, cols, n_moves, slots, old_tables, new_val,
                     new_done):  # fmt: skip
     """Row ``e`` of the new distances of an entry at a weather change (spec eq. 5)."""
     old_rates, old_val = old_tables[1], old_tables[2]
@@ -458,7 +477,7 @@ def _keep_distances(e, t_change, packed, ref, distances, rows, cols, n_moves, ar
     t_ref = ref if ref >= 0.0 else old_tables[4]
     done = 0
     for i in range(n_moves):
-        if _open_target(row, col, i, rows, cols, n_moves, arrival) >= 0:
+        if _open_target(row, col, i, rows, cols, n_moves, slots) >= 0:
             dep = _departure(i, k, ref, old_tables)
             if dep <= t_change:  # gone at or before the change (the modular cell sends it first)
                 done |= 1 << i
@@ -471,22 +490,21 @@ def _keep_distances(e, t_change, packed, ref, distances, rows, cols, n_moves, ar
 
 
 @njit(**_INLINE)
-def _change_rates(t_change, distances, old_tables, new_tables, rows, cols, n_moves, arrival, heap, smoulder,
-                  new_heap, new_smoulder, cells, counters, marks):  # fmt: skip
+def _change_rates(t_change, distances, old_tables, new_tables, rows, cols, n_moves, slots, heap, smoulder, cells,
+                  counters, marks):  # fmt: skip
     """A weather change at ``t_change`` (``new_tables[4]``): each message not yet gone keeps the distance
     still to go (spec eq. 5) and goes on at the new rate. Every burning cell (heap and smouldering list,
-    whose cells ``cells`` has room for) gets row e of the new tables' distances and is placed anew in
-    ``new_heap`` and ``new_smoulder`` (which may be ``heap`` and ``smoulder`` themselves: every entry is
-    read before any is placed); the counters then describe those."""
+    whose cells ``cells`` has room for, and each array room for all of them) gets row e of the new
+    tables' distances and is placed anew in the same arrays: every entry is read before any is placed."""
     new_val, new_done = new_tables[2], new_tables[3]
     e = 0
     for j in range(counters[SIZE]):
-        _keep_distances(e, t_change, heap[2][j], heap[1][j], distances, rows, cols, n_moves, arrival, old_tables,
+        _keep_distances(e, t_change, heap[2][j], heap[1][j], distances, rows, cols, n_moves, slots, old_tables,
                         new_val, new_done)  # fmt: skip
         cells[e] = heap[2][j]
         e += 1
     for j in range(counters[SMOULDERING]):
-        _keep_distances(e, t_change, smoulder[2][j], smoulder[1][j], distances, rows, cols, n_moves, arrival,
+        _keep_distances(e, t_change, smoulder[2][j], smoulder[1][j], distances, rows, cols, n_moves, slots,
                         old_tables, new_val, new_done)  # fmt: skip
         cells[e] = smoulder[2][j]
         e += 1
@@ -502,20 +520,20 @@ def _change_rates(t_change, distances, old_tables, new_tables, rows, cols, n_mov
         for i in range(n_moves):
             r = row + d_row[i]
             c = col + d_col[i]
-            if 0 <= r < rows and 0 <= c < cols and _unburned(arrival[r * cols + c]):
-                arrival[r * cols + c] = np.nan
+            if 0 <= r < rows and 0 <= c < cols and _unburned(slots[r * cols + c]):
+                slots[r * cols + c] = np.nan
     for j in range(e):
         cell = cells[j] & _CELL_MASK
         k = cells[j] >> _CLASS_SHIFT
         ref = _kept_ref(j)
-        useful, last = _next(cell, k, ref, t_change, False, rows, cols, n_moves, new_tables, arrival)
+        useful, last = _next(cell, k, ref, t_change, False, rows, cols, n_moves, new_tables, slots)
         if useful == np.inf and last <= t_change and last > marks[0]:
             marks[0] = last  # its last message left at the change: Ash then
-        _place(cell, k, ref, useful, last, t_change, new_heap, new_smoulder, counters)
+        _place(cell, k, ref, useful, last, t_change, heap, smoulder, counters)
 
 
 @njit(**_INLINE)
-def _sent_by(t, rows, cols, n_moves, arrival, tables, s_ref, s_cell, count, out_cells, out_sent, e, latest):
+def _sent_by(t, rows, cols, n_moves, slots, tables, s_ref, s_cell, count, out_cells, out_sent, e, latest):
     for j in range(count):
         ref, packed = s_ref[j], s_cell[j]
         cell = packed & _CELL_MASK
@@ -524,7 +542,7 @@ def _sent_by(t, rows, cols, n_moves, arrival, tables, s_ref, s_cell, count, out_
         col = cell - row * cols
         sent = 0
         for i in range(n_moves):
-            if _open_target(row, col, i, rows, cols, n_moves, arrival) < 0:
+            if _open_target(row, col, i, rows, cols, n_moves, slots) < 0:
                 sent += 1
             else:
                 dep = _departure(i, k, ref, tables)
@@ -539,14 +557,14 @@ def _sent_by(t, rows, cols, n_moves, arrival, tables, s_ref, s_cell, count, out_
 
 
 @njit(**_INLINE)
-def _messages_sent(t, rows, cols, n_moves, arrival, tables, heap, smoulder, counters, out_cells, out_sent):
+def _messages_sent(t, rows, cols, n_moves, slots, tables, heap, smoulder, counters, out_cells, out_sent):
     """For each burning cell (heap, then smouldering list), how many of its K messages have left by
     ``t``, a message to outside the grid or along a closed move counting as sent (as in the modular
     form). Returns the time the last of them left (-inf if none): the skipped messages are
     transitions of the modular form too."""
-    e, latest = _sent_by(t, rows, cols, n_moves, arrival, tables, heap[1], heap[2], counters[SIZE], out_cells,
+    e, latest = _sent_by(t, rows, cols, n_moves, slots, tables, heap[1], heap[2], counters[SIZE], out_cells,
                          out_sent, 0, -np.inf)  # fmt: skip
-    e, latest = _sent_by(t, rows, cols, n_moves, arrival, tables, smoulder[1], smoulder[2], counters[SMOULDERING],
+    e, latest = _sent_by(t, rows, cols, n_moves, slots, tables, smoulder[1], smoulder[2], counters[SMOULDERING],
                          out_cells, out_sent, e, latest)  # fmt: skip
     return latest
 
@@ -579,28 +597,28 @@ def _compiled(n_moves: int) -> Front:
     fingerprint = _tables_fingerprint(n_moves)
 
     @njit(**_JIT)
-    def ignite_cell(cell, t, rows, cols, arrival, classes, tables, heap, smoulder, counters):
+    def ignite_cell(cell, t, rows, cols, slots, classes, tables, heap, smoulder, counters):
         fingerprint  # noqa: B018 - a free variable: part of numba's cache key (see above)
-        _ignite_cell(cell, t, rows, cols, n_moves, arrival, classes, tables, heap, smoulder, counters)
+        _ignite_cell(cell, t, rows, cols, n_moves, slots, classes, tables, heap, smoulder, counters)
 
     @njit(**_JIT)
-    def run_events(t_limit, at_least_one, rows, cols, arrival, classes, tables, heap, smoulder, counters,
+    def run_events(t_limit, at_least_one, rows, cols, slots, classes, tables, heap, smoulder, counters,
                    result):  # fmt: skip
         fingerprint  # noqa: B018
-        return _run_events(t_limit, at_least_one, rows, cols, n_moves, arrival, classes, tables, heap,
+        return _run_events(t_limit, at_least_one, rows, cols, n_moves, slots, classes, tables, heap,
                            smoulder, counters, result)  # fmt: skip
 
     @njit(**_JIT)
-    def change_rates(t_change, distances, old_tables, new_tables, rows, cols, arrival, heap, smoulder,
-                     new_heap, new_smoulder, cells, counters, marks):  # fmt: skip
+    def change_rates(t_change, distances, old_tables, new_tables, rows, cols, slots, heap, smoulder, cells, counters,
+                     marks):  # fmt: skip
         fingerprint  # noqa: B018
-        _change_rates(t_change, distances, old_tables, new_tables, rows, cols, n_moves, arrival, heap,
-                      smoulder, new_heap, new_smoulder, cells, counters, marks)  # fmt: skip
+        _change_rates(t_change, distances, old_tables, new_tables, rows, cols, n_moves, slots, heap, smoulder, cells,
+                      counters, marks)  # fmt: skip
 
     @njit(**_JIT)
-    def messages_sent(t, rows, cols, arrival, tables, heap, smoulder, counters, out_cells, out_sent):
+    def messages_sent(t, rows, cols, slots, tables, heap, smoulder, counters, out_cells, out_sent):
         fingerprint  # noqa: B018
-        return _messages_sent(t, rows, cols, n_moves, arrival, tables, heap, smoulder, counters, out_cells, out_sent)
+        return _messages_sent(t, rows, cols, n_moves, slots, tables, heap, smoulder, counters, out_cells, out_sent)
 
     return Front(ignite_cell, run_events, change_rates, messages_sent)
 

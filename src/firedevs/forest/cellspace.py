@@ -76,21 +76,20 @@ class CellSpaceState:
 
     @property
     def arrival(self) -> np.ndarray:
-        """Arrival times (s) per cell, NaN where never ignited: a copy, in the precision of the state."""
-        return self.read()[0]
-
-    def read(self) -> tuple[np.ndarray, np.ndarray]:
-        """(arrival times (s) per cell, NaN where never ignited, in the precision of the state;
-        whether each cell has been ignited, burning or Ash): new arrays."""
+        """Arrival times (s) per cell, NaN where never ignited: a new array, in the precision of the state."""
         arrival = np.empty_like(self.slots)
-        ignited = np.empty(self.slots.shape, dtype=np.bool_)
-        _front.read_slots(self.slots, arrival, ignited)
-        return arrival, ignited
+        _front.arrival_times(self.slots, arrival)
+        return arrival
 
-    @property
-    def nonflammable(self) -> np.ndarray:
-        """Which cells are nonflammable (a new boolean array)."""
-        return self.slots == _front.NONFLAMMABLE
+    def phases(self, time_s: float, unburned: int, nonflammable: int, ignited: int) -> tuple[np.ndarray, ...]:
+        """(phases, burning cells, messages each has sent) once settled at ``time_s`` (a time the
+        simulation has reached): a new uint8 array holding, per cell, ``unburned``, ``nonflammable`` or
+        ``ignited`` (burning or Ash), and the burning cells and their messages as in ``messages_sent``,
+        for the caller to write the burning cells' own phases over ``ignited``."""
+        cells, sent, _ = self.messages_sent(time_s)
+        phases = np.empty(self.slots.shape, dtype=np.uint8)
+        _front.settled_phases(self.slots, phases, unburned, nonflammable, ignited)
+        return phases, cells, sent
 
     @property
     def ignited_count(self) -> int:
@@ -177,8 +176,8 @@ class CellSpaceState:
             if getattr(self, which)[0].shape[0] < burning:
                 self._grow(which, burning)
         self.front.change_rates(time_s, table.distances_m, self.tables, new_tables, self.rows, self.cols, self.slots,
-                                self.heap, self.smoulder, self.heap, self.smoulder,
-                                np.empty(burning, np.int64), self.counters, self.marks)  # fmt: skip
+                                self.heap, self.smoulder, np.empty(burning, np.int64), self.counters,
+                                self.marks)  # fmt: skip
         self.tables = new_tables
         self.weather_index = weather_index
 

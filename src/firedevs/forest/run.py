@@ -90,16 +90,13 @@ class _AtomicReader:
         return self.space.state  # type: ignore[no-any-return]
 
     def arrival(self) -> np.ndarray:
-        return self.state.arrival.astype(np.float64)
+        return self.state.arrival.astype(np.float64, copy=False)
 
     def phases(self, time_s: float) -> np.ndarray:
         """The map at ``time_s``, the time the simulation has reached: a burning cell's sub-phase
         counts the messages it has sent by then (the front skips those to burning neighbours)."""
-        state = self.state
-        cells, sent, _ = state.messages_sent(time_s)  # the burning cells; the other ignited ones are Ash
-        phases = np.zeros(state.slots.shape, dtype=np.uint8)
-        phases[state.nonflammable] = CellPhase.NONFLAMMABLE
-        phases[state.read()[1]] = CellPhase.ASH
+        # Every ignited cell is Ash but the burning ones, whose sub-phases are written over it.
+        phases, cells, sent = self.state.phases(time_s, CellPhase.UNBURNED, CellPhase.NONFLAMMABLE, CellPhase.ASH)
         phases[cells] = self.burning_by_sent[sent]
         return phases
 
@@ -107,7 +104,7 @@ class _AtomicReader:
         return self.state.end_time_s(time_s)
 
     def burned_count(self) -> int:
-        return int(np.count_nonzero(~np.isnan(self.state.arrival)))
+        return self.state.ignited_count
 
 
 def build_model(scenario: Scenario, form: Form, precision: TimePrecision = TimePrecision.FLOAT64) -> tuple[Coupled, _CoupledReader | _AtomicReader]:

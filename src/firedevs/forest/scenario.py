@@ -299,7 +299,8 @@ def _integer(where: str, value: object, *, low: int | None = None) -> int:
 def _real(
     where: str, value: object, *, low: float | None = None, above: float | None = None, below: float | None = None
 ) -> float:
-    """A finite float in [low, ...), (above, ...) and (..., below) as given."""
+    """A finite float in [low, ...), (above, ...) and (..., below) as given; -0.0 is read as 0.0, so that
+    a time of -0.0 is reported as 0.0 by every form (the atomic form's slots keep -0.0 for a claim)."""
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
         _fail(where, f"must be a number, got {_describe(value)}")
     number = float(value)
@@ -311,7 +312,7 @@ def _real(
         _fail(where, f"must be > {above:g}, got {number:g}")
     if below is not None and number >= below:
         _fail(where, f"must be < {below:g}, got {number:g}")
-    return number
+    return number + 0.0
 
 
 def _angle(where: str, value: object) -> float:
