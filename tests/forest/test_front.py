@@ -29,17 +29,20 @@ from hypothesis import Phase, given, settings
 from hypothesis import strategies as st
 
 from firedevs.fire import FuelMoisture, Neighbourhood, SpreadOptions, neighbour_rates, surface_fire
-from firedevs.forest.cellspace import TimePrecision
+from firedevs.errors import InvalidInputError
+from firedevs.forest import _front
+from firedevs.forest.cellspace import CellSpaceState, TimePrecision
 from firedevs.forest.rates import MAX_CLASSES, landscape_rates
 from firedevs.devs import Simulator
 from firedevs.forest.run import build_model, simulate
-from firedevs.forest.scenario import Form, Ignition, Scenario, WeatherEntry
+from firedevs.forest.scenario import BUILTIN_SCENARIOS, Form, Grid, Ignition, Scenario, WeatherEntry
 from firedevs.gis import Landscape, SlopeUnits
 from tests.forest import landscapes
+from tests.forest.landscapes import weather_entries
 from tests.forest.heterogeneous import patchwork_scenario
 from tests.forest.oracle import arrival_times as oracle_arrival_times
 from tests.forest.oracle import crossed_cells, moves, rates_by_weather, travel_end_s
-from tests.forest.test_oracle import assert_changes_mid_fire, assert_heterogeneous, assert_matches_oracle
+from tests.forest.oracle_checks import assert_changes_mid_fire, assert_heterogeneous, assert_matches_oracle
 
 MOISTURE = FuelMoisture(0.06, 0.07, 0.08, 0.9, 1.2)
 COMPASS_OFFSETS = ((-1, 0), (-1, 1), (0, 1), (1, 1), (1, 0), (1, -1), (0, -1), (-1, -1))
@@ -193,20 +196,28 @@ def test_site_classes_are_the_distinct_triples_of_the_flammable_cells() -> None:
     np.testing.assert_allclose(rates.rates_mps[0, 1], fire.neighbour_rates(), rtol=1e-12, atol=0)
 
 
+def test_nonflammable_cells_are_marked_chunk_by_chunk(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The state marks the nonflammable cells' slots a chunk of cells at a time (no byte per cell beside
+    them): with chunks of 7 cells on a 23 x 31 patchwork with roads, exactly the landscape's nonflammable
+    cells read so. Catches chunks that skip or repeat cells at their edges."""
+    monkeypatch.setattr("firedevs.forest.rates._CHUNK_CELLS", 7)
+    scenario = patchwork_scenario(5, 23, 31, weather=(WeatherEntry(0.0, 1.0, 0.0),), ignitions=(Ignition(0, 0, 0.0),))
+    state = CellSpaceState(scenario, landscape_rates(scenario), TimePrecision.FLOAT32)
+    expected = scenario.landscape.nonflammable().ravel()
+    assert 50 < expected.sum() < expected.size
+    np.testing.assert_array_equal(state.slots == _front.NONFLAMMABLE, expected)
+    assert np.isnan(state.slots[~expected]).all()
+
+
 # --- The 16 and 24 neighbourhoods against the oracle ----------------------------------------------------
 
 LARGER = pytest.mark.parametrize("neighbourhood", [Neighbourhood.KNIGHT_16, Neighbourhood.SQUARE_24],
                                  ids=lambda n: str(int(n)))  # fmt: skip
 
 
-def _weather(*entries: tuple[float, float, float]) -> tuple[WeatherEntry, ...]:
-    return tuple(WeatherEntry(*entry) for entry in entries)
-
-
 def _on(land: Landscape, weather: tuple[WeatherEntry, ...], ignitions: tuple[Ignition, ...],
         neighbourhood: Neighbourhood) -> Scenario:  # fmt: skip
-    return Scenario(name="front-k", moisture=landscapes.MOISTURE, weather=weather, ignitions=ignitions,
-                    landscape=land, neighbourhood=neighbourhood)  # fmt: skip
+    return replace(landscapes.on_landscape(land, weather, ignitions), neighbourhood=neighbourhood)
 
 
 @LARGER
@@ -215,8 +226,8 @@ def test_larger_neighbourhoods_on_a_patchwork_with_wind_shifts(neighbourhood: Ne
     three times while the fire burns."""
     land = landscapes.landscape(36, 40, 5.0, np.random.default_rng(1612), codes=(1, 3, 8, 10, 102, 145, 165, 189),
                                 patches=14, max_slope_deg=45.0)  # fmt: skip
-    scenario = _on(land, _weather((0.0, 2.0, 0.0), (400.0, 5.0, 100.0), (1000.0, 1.0, 250.0), (1800.0, 3.0, 330.0)),
-                   (Ignition(18, 20, 0.0),), neighbourhood)  # fmt: skip
+    weather = weather_entries((0.0, 2.0, 0.0), (400.0, 5.0, 100.0), (1000.0, 1.0, 250.0), (1800.0, 3.0, 330.0))
+    scenario = _on(land, weather, (Ignition(18, 20, 0.0),), neighbourhood)
     assert_heterogeneous(scenario)
     assert_changes_mid_fire(assert_matches_oracle(scenario, Form.ATOMIC), scenario)
 
@@ -229,7 +240,7 @@ def test_larger_neighbourhoods_with_roads_holes_and_several_ignitions(neighbourh
                                 holes=4)  # fmt: skip
     cells = landscapes.flammable_cells(land)
     ignitions = (Ignition(*cells[100], 0.0), Ignition(*cells[1500], 300.0), Ignition(*cells[900], 900.0))
-    scenario = _on(land, _weather((0.0, 2.0, 300.0), (300.0, 6.0, 30.0), (900.0, 1.0, 180.0)), ignitions,
+    scenario = _on(land, weather_entries((0.0, 2.0, 300.0), (300.0, 6.0, 30.0), (900.0, 1.0, 180.0)), ignitions,
                    neighbourhood)  # fmt: skip
     assert_heterogeneous(scenario)
     assert_changes_mid_fire(assert_matches_oracle(scenario, Form.ATOMIC), scenario)
@@ -239,7 +250,8 @@ def test_larger_neighbourhoods_with_roads_holes_and_several_ignitions(neighbourh
 def test_larger_neighbourhoods_on_steep_terrain_in_percent(neighbourhood: Neighbourhood) -> None:
     land = landscapes.landscape(30, 34, 10.0, np.random.default_rng(7), codes=(2, 165), patches=4,
                                 max_slope_deg=70.0, slope_units=SlopeUnits.PERCENT)  # fmt: skip
-    scenario = _on(land, _weather((0.0, 1.5, 45.0), (900.0, 4.0, 200.0)), (Ignition(15, 17, 0.0),), neighbourhood)
+    weather = weather_entries((0.0, 1.5, 45.0), (900.0, 4.0, 200.0))
+    scenario = _on(land, weather, (Ignition(15, 17, 0.0),), neighbourhood)
     assert_heterogeneous(scenario)
     assert_matches_oracle(scenario, Form.ATOMIC)
 
@@ -270,7 +282,7 @@ def test_a_diagonal_line_stops_the_larger_neighbourhoods(neighbourhood: Neighbou
             fuel[i, i + 1] = 91
     flat = np.zeros((side, side))
     land = Landscape(fuel=fuel, slope=flat, aspect_deg=flat, slope_units=SlopeUnits.DEGREES, cell_size_m=1.0)
-    scenario = _on(land, _weather((0.0, 4.0, 45.0)), (Ignition(3, 15, 0.0),), neighbourhood)
+    scenario = _on(land, weather_entries((0.0, 4.0, 45.0)), (Ignition(3, 15, 0.0),), neighbourhood)
     arrival = assert_matches_oracle(scenario, Form.ATOMIC)
     rows, cols = np.indices((side, side))
     beyond, this_side = cols < rows, cols > rows + 1
@@ -319,7 +331,8 @@ def test_messages_sent_across_a_weather_change(neighbourhood: Neighbourhood) -> 
     since the neighbour it reached is burning already (checked: with that mutation this test fails)."""
     land = landscapes.landscape(30, 30, 5.0, np.random.default_rng(31), codes=(1, 3, 102, 122), patches=8,
                                 max_slope_deg=30.0, holes=3)  # fmt: skip
-    scenario = _on(land, _weather((0.0, 3.0, 200.0), (150.0, 1.0, 80.0)), (Ignition(15, 15, 0.0),), neighbourhood)
+    weather = weather_entries((0.0, 3.0, 200.0), (150.0, 1.0, 80.0))
+    scenario = _on(land, weather, (Ignition(15, 15, 0.0),), neighbourhood)
     time_s = 260.0
     expected, nearest = oracle_messages_sent(scenario, time_s)
     assert nearest > 1e-6 * time_s  # no departure within rounding of the time looked at
@@ -344,6 +357,67 @@ def test_a_fire_stopped_mid_way_reports_only_the_cells_ignited(precision: TimePr
     actual = simulate(scenario, Form.ATOMIC, precision=precision).arrival_time_s
     np.testing.assert_array_equal(~np.isnan(actual), lit)
     np.testing.assert_allclose(actual[lit], expected[lit], rtol=RTOL if precision is TimePrecision.FLOAT64 else 2**-24)
+
+
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
+def test_a_cells_slot_says_unburned_ignited_or_nonflammable(dtype: type) -> None:
+    """The one slot per cell (``_front``): an arrival time (>= 0, sign bit clear), NaN or a negated claim
+    (unburned), -inf (nonflammable). Catches a reader that takes slot >= 0 for ignited (a claim at 0 s,
+    -0.0, would read as lit at 0 s) or slot < 0 for unburned (NaN, no claim yet, and -inf would not)."""
+    slots = np.array([np.nan, -0.0, -3.5, 0.0, 2.5, -np.inf], dtype=dtype)
+    unburned = [True, True, True, False, False, False]
+    assert [bool(_front._unburned(slot)) for slot in slots] == unburned
+    phases = np.empty(slots.shape, np.uint8)
+    _front.settled_phases(slots, phases, 0, 1, 7)
+    assert phases.tolist() == [0, 0, 0, 7, 7, 1]
+    arrival = np.empty_like(slots)
+    _front.arrival_times(slots, arrival)
+    np.testing.assert_array_equal(arrival, np.array([np.nan] * 3 + [0.0, 2.5, np.nan], dtype=dtype))
+    assert not np.signbit(arrival[3])
+
+
+def test_a_claim_beyond_float32s_range_is_not_recorded() -> None:
+    """A claim is stored negated; in float32 a departure above 3.4e38 s would round to -inf, the
+    nonflammable mark, and the cell would never burn. Catches a claim stored without that check: the
+    message is kept but no claim recorded (a claim only drops later messages, so none keeps it exact)."""
+    slots = np.full(1, np.nan, dtype=np.float32)
+    assert _front._claim(0, 1e39, slots) and np.isnan(slots[0])
+    assert _front._claim(0, 5.0, slots) and slots[0] == -5.0
+    assert not _front._claim(0, 6.0, slots) and slots[0] == -5.0  # a later message is dropped
+    slots64 = np.full(1, np.nan)
+    assert _front._claim(0, 0.0, slots64) and np.signbit(slots64[0]) and _front._unburned(slots64[0])
+
+
+def test_an_ignition_at_minus_zero_is_at_zero_and_a_negative_time_is_refused() -> None:
+    """An ignition's time is stored as the cell's slot, and -0.0 (which ``>= 0`` lets through) is a claim's
+    mark: catches a front that stores it as given, which would leave the cell unburned (NaN) and its
+    neighbours unlit. A negative time would read as a claim, or as a kept row of a weather change."""
+    scenario = BUILTIN_SCENARIOS["paper-60"]  # its igniter is not built: the state is driven directly
+    state = CellSpaceState(scenario, landscape_rates(scenario), TimePrecision.FLOAT64)
+    state.change_weather(0.0, 0)
+    state.ignite(30 * 60 + 30, -0.0)
+    state.run(math.inf, at_least_one=False)
+    arrival = state.arrival
+    assert arrival[30 * 60 + 30] == 0.0 and not np.signbit(arrival[30 * 60 + 30])
+    assert state.ignited_count == 3600 and not np.isnan(arrival).any()
+    with pytest.raises(InvalidInputError, match="ignition time: the atomic form's times start at 0 s, got -1.0"):
+        state.ignite(0, -1.0)
+
+
+@pytest.mark.parametrize("precision", TimePrecision, ids=lambda p: p.value)
+def test_the_atomic_state_is_one_slot_per_cell_and_a_front(precision: TimePrecision) -> None:
+    """The state holds one float per cell and a front that grows with the perimeter: on a 1,000 x 1,000 fire
+    all arrays but the slots stay under 0.25 B per cell (measured: 0.11). Catches a second per-cell array
+    (a phase byte per cell would add 1 B) and a front sized by the grid's area."""
+    scenario = replace(BUILTIN_SCENARIOS["paper-60"], grid=Grid(1000, 1000, 1.0), ignitions=(Ignition(500, 500, 0.0),),
+                       report_times_s=())  # fmt: skip
+    top, reader = build_model(scenario, Form.ATOMIC, precision)
+    Simulator(top).run()
+    state = reader.state
+    cells = 1000 * 1000
+    assert state.ignited_count == cells
+    assert state.slots.nbytes == cells * np.dtype(precision.value).itemsize
+    assert 0 < state.model_nbytes() - state.slots.nbytes < 0.25 * cells
 
 
 _STALE_CACHE_PROBE = """

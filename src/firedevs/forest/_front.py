@@ -6,9 +6,12 @@ segment crosses is nonflammable (the move-path rule, ``spread.move_paths``); a m
 treated as a move to outside the grid (it sends nothing, and counts as sent in ``messages_sent``).
 The front is compiled once per K (``FRONTS``), K a constant in its loops.
 
-Per cell the model keeps its arrival time (float64, or float32) and one byte of phase
-(``UNBURNED``, ``NONFLAMMABLE``, ``BURNING``, ``ASH``), beside the landscape's class index
-(``rates.py``), which gives the row of the cell's rates in the table of the weather in force.
+Per cell the model keeps one slot, a float64 (or float32), beside the landscape's class index
+(``rates.py``, the row of the cell's rates in the table of the weather in force): an ignited cell's
+arrival time, >= 0; while unburned, NaN or minus the earliest message on its way (a claim, below);
+``NONFLAMMABLE`` (-inf). There is no phase per cell: the fire only asks whether a cell is unburned or
+nonflammable, which the slot says, and an ignited cell is burning while it is on the heap or the
+smouldering list, Ash once it has left them (``CellSpaceState`` tells the maps).
 
 The front is a 4-ary min-heap over burning cells, one entry per cell, keyed by the time of the
 cell's next *useful* message: its earliest departure, after the current time, toward a neighbour
@@ -35,7 +38,7 @@ neighbour and only re-key the cell.
 
 Most of those are cut by *claims* (``_claim``), Dijkstra's tentative distances kept in the slot
 an unburned cell has for its arrival time: a message is kept as useful only when no kept message
-reaches its target earlier, and the earliest kept is written in the target's slot (NaN: none). A
+reaches its target earlier, and the earliest kept is written, negated, in the target's slot (NaN: none). A
 message dropped so would have found its target burning (the earliest one, never dropped, lights it
 first), so the fire is the same to the bit; a cell then leaves the heap as soon as its remaining
 messages are all beaten. Measured (docs/performance.md): 1.5 times the ignitions per CPU second on
@@ -47,11 +50,13 @@ burning neighbours, a heap position per cell.
 
 A departure is ``t_ref + distance / rate`` as in ``spread.py``, operation for operation: for a cell
 ignited under the weather in force, ``t_ref`` is its ignition and ``distance / rate`` the class's
-delay (the same float64 division); after a weather change (``change_rates``, spec eq. 5) each
-entry keeps, per direction, the distance still to go at the change (``aux_val``), or, for a
-message already gone, its departure (bit i set in ``aux_done``, an unsigned integer of at least K
-bits). Entries carry their own float64 ``t_ref``, so that storing arrival times in float32 rounds
-the output and never the fire.
+delay (the same float64 division); after a weather change (``change_rates``, spec eq. 5) ``t_ref``
+is the change's time and each cell burning then keeps a row of the distances still to go per
+direction (``aux_val``), or, for a message already gone, its departure (bit i set in ``aux_done``, an
+unsigned integer of at least K bits). An entry is three 8-byte words: on the heap (key, ref, cell and
+class), on the smouldering list (last departure, ref, cell and class), ``ref`` being the float64
+``t_ref`` or the row kept at the last change (``_kept_row``). Entries carry their own float64 times,
+so that storing arrival times in float32 rounds the output and never the fire.
 
 At 10^8 cells an ignition costs twice its time at 4 x 10^6 (cache misses on the per-cell arrays and
 the rates table): each event prefetches what the likely next one (the top's smallest child) reads.
@@ -76,10 +81,9 @@ from firedevs.errors import ModelError
 from firedevs.fire import Neighbourhood, neighbour_offsets
 from firedevs.forest.spread import move_paths
 
-UNBURNED = 0
-NONFLAMMABLE = 1
-BURNING = 2
-ASH = 3
+#: The slot of a nonflammable cell. An ignited cell's slot is its arrival time, >= 0 with the sign bit
+#: clear; an unburned cell's is NaN, or minus its claim (``_claim``; -0.0 for a claim at 0 s).
+NONFLAMMABLE = -np.inf
 
 #: Status of a run: it stopped at the time limit, or the heap or the smouldering list must grow.
 DONE = 0
@@ -148,17 +152,64 @@ def _prefetch(typingctx, array, index):
 
 
 @njit(**_INLINE)
-def _departure(i, k, t_ref, aux, tables):
-    """When the message of a cell of class ``k`` toward direction ``i`` leaves (spec eqs. 4 and 5)."""
-    distances, rates, aux_val, aux_done = tables
+def _ignited(slot):
+    """Whether a cell whose slot holds ``slot`` has been ignited (burning or Ash): an arrival time, >= 0
+    with the sign bit clear (-0.0 is a claim at 0 s)."""
+    return slot > 0.0 or (slot == 0.0 and not np.signbit(slot))
+
+
+@njit(**_INLINE)
+def _unburned(slot):
+    """Whether a cell whose slot holds ``slot`` is unburned (NaN, or a claim: negative, or -0.0)."""
+    return not _ignited(slot) and slot != NONFLAMMABLE
+
+
+@njit(**_JIT)
+def arrival_times(slots, arrival):
+    """``arrival`` (of the slots' dtype): the cells' arrival times, NaN where not ignited."""
+    for j in range(slots.shape[0]):
+        arrival[j] = slots[j] if _ignited(slots[j]) else np.nan
+
+
+@njit(**_JIT)
+def settled_phases(slots, phases, unburned, nonflammable, ignited):
+    """``phases`` (uint8): per cell ``unburned``, ``nonflammable`` or ``ignited`` (burning or Ash) as its
+    slot says, in one pass; the caller then writes the burning cells' own phases (``messages_sent``)."""
+    for j in range(slots.shape[0]):
+        slot = slots[j]
+        phases[j] = ignited if _ignited(slot) else (nonflammable if slot == NONFLAMMABLE else unburned)
+
+
+@njit(**_INLINE)
+def _departure(i, k, ref, tables):
+    """When the message of a cell of class ``k`` toward direction ``i`` leaves (spec eqs. 4 and 5), the
+    cell's entry holding ``ref`` (see ``_kept_row``)."""
+    distances, rates, aux_val, aux_done, t_change = tables
     rate = rates[k, i]
-    if aux < 0:
+    if ref >= 0.0:
         # The delay d_i / R_i (spec eq. 4) divided here rather than read from a table of the
         # quotients: the same float64 division, 64 bytes per site class fewer, no slower (measured).
-        return t_ref + distances[i] / rate if rate > 0.0 else np.inf
+        return ref + distances[i] / rate if rate > 0.0 else np.inf
+    aux = _kept_row(ref)
     if aux_done[aux] >> i & 1:
         return aux_val[aux, i]
-    return t_ref + aux_val[aux, i] / rate if rate > 0.0 else np.inf
+    return t_change + aux_val[aux, i] / rate if rate > 0.0 else np.inf
+
+
+@njit(**_INLINE)
+def _kept_row(ref):
+    """The row of the kept distances of an entry whose ``ref`` is negative, -1 - row. An entry's ``ref``
+    is either its cell's t_ref, a time >= 0 (``CellSpaceState.ignite`` checks the igniter's; the front's
+    own are departures, later than their sender's), or, for a cell
+    burning at the last weather change, whose t_ref is that change's time, -1 - its row there: one
+    float64 for both (exact for any row below 2^53), so that an entry holds no separate row."""
+    return np.int64(-1.0 - ref)
+
+
+@njit(**_INLINE)
+def _kept_ref(row):
+    """The ``ref`` of an entry kept at row ``row`` of a weather change (``_kept_row``)."""
+    return -1.0 - row
 
 
 @njit(**_INLINE)
@@ -184,7 +235,7 @@ def _cells_per_path(n_moves):
 
 
 @njit(**_INLINE)
-def _open_target(row, col, i, rows, cols, n_moves, phase):
+def _open_target(row, col, i, rows, cols, n_moves, slots):
     """The cell that move ``i`` from (row, col) lands on, or -1 when the move is closed: its end outside
     the grid, or a nonflammable cell among those its segment crosses (the move-path rule,
     ``spread.move_paths``). The one place every loop over a cell's moves asks it."""
@@ -197,33 +248,38 @@ def _open_target(row, col, i, rows, cols, n_moves, phase):
     if per_move == 0:  # the 8 neighbours: this returns before any loop is compiled
         return r * cols + c
     for p in range(i * per_move, (i + 1) * per_move):
-        if phase[(row + path_row[p]) * cols + col + path_col[p]] == NONFLAMMABLE:
+        if slots[(row + path_row[p]) * cols + col + path_col[p]] == NONFLAMMABLE:
             return -1
     return r * cols + c
 
 
 @njit(**_INLINE)
-def _claim(neighbour, dep, arrival):
-    """Whether a message reaching the unburned ``neighbour`` at ``dep`` (finite) may still ignite it,
-    that is whether no message kept so far reaches it earlier; if so, it is kept, and the earliest
-    kept is recorded in the neighbour's arrival slot, rounded up when the slot is float32 (NaN: none).
+def _claim(neighbour, dep, slots):
+    """Whether a message reaching the unburned ``neighbour`` at ``dep`` (finite, >= 0) may still ignite
+    it, that is whether no message kept so far reaches it earlier; if so, it is kept, and the earliest
+    kept is recorded, negated, in the neighbour's slot (NaN: none), rounded up when the slot is float32.
     Exact: a message is dropped only when a kept one arrives strictly earlier, and the earliest kept
     one is never dropped (its departure is not above the recorded time), so it ignites the neighbour."""
-    known = arrival[neighbour]
+    known = -slots[neighbour]
     if dep > known:  # False when known is NaN
         return False
     if not dep >= known:
-        arrival[neighbour] = dep
-        if arrival[neighbour] < dep:
+        slots[neighbour] = -dep  # -0.0 for a claim at 0 s: still unburned (``_unburned``)
+        if -slots[neighbour] < dep:
             # float32 rounded it down (a dropped message must arrive later than the record): dep times
-            # 1 + 2^-23 is at least the next float32 above dep, whose ulp is at most dep 2^-23, so it
-            # rounds to a float32 >= dep. (np.nextafter would step in float64 and round back.)
-            arrival[neighbour] = dep * (1.0 + 2.0**-23)
+            # 1 + 2^-23 is at least the next float32 above dep, whose ulp is at most dep 2^-23 for a
+            # normal float32 (dep >= 2^-126 s, far below any delay), so it rounds to a float32 >= dep.
+            # (np.nextafter would step in float64 and round back.)
+            slots[neighbour] = -(dep * (1.0 + 2.0**-23))
+        if slots[neighbour] == NONFLAMMABLE:
+            # Beyond float32's range (3.4e38 s) the claim would read as nonflammable: record none (a
+            # claim only ever drops messages, so recording none keeps the fire exact).
+            slots[neighbour] = np.nan
     return True
 
 
 @njit(**_INLINE)
-def _next(cell, k, t_ref, aux, t, strict, rows, cols, n_moves, phase, tables, arrival):
+def _next(cell, k, ref, t, strict, rows, cols, n_moves, tables, slots):
     """(earliest departure after ``t``, or at ``t`` unless ``strict``, toward an unburned neighbour
     (inf if none), last departure of all (-inf if the cell has no open move)) of ``cell``, of class ``k``."""
     row = cell // cols
@@ -231,34 +287,34 @@ def _next(cell, k, t_ref, aux, t, strict, rows, cols, n_moves, phase, tables, ar
     useful = np.inf
     last = -np.inf
     for i in range(n_moves):
-        neighbour = _open_target(row, col, i, rows, cols, n_moves, phase)
+        neighbour = _open_target(row, col, i, rows, cols, n_moves, slots)
         if neighbour >= 0:
-            dep = _departure(i, k, t_ref, aux, tables)
+            dep = _departure(i, k, ref, tables)
             if dep > last:
                 last = dep
-            if ((dep > t or (not strict and dep == t)) and dep < np.inf and phase[neighbour] == UNBURNED
-                    and _claim(neighbour, dep, arrival) and dep < useful):  # fmt: skip
+            if ((dep > t or (not strict and dep == t)) and dep < np.inf and _unburned(slots[neighbour])
+                    and _claim(neighbour, dep, slots) and dep < useful):  # fmt: skip
                 useful = dep
     return useful, last
 
 
 @njit(**_INLINE)
 def _sift_up(pos, heap):
-    h_key, h_tref, h_cell, h_aux = heap
-    key, tref, cell, aux = h_key[pos], h_tref[pos], h_cell[pos], h_aux[pos]
+    h_key, h_ref, h_cell = heap
+    key, ref, cell = h_key[pos], h_ref[pos], h_cell[pos]
     while pos > 0:
         parent = (pos - 1) >> 2
         if h_key[parent] <= key:
             break
-        h_key[pos], h_tref[pos], h_cell[pos], h_aux[pos] = h_key[parent], h_tref[parent], h_cell[parent], h_aux[parent]
+        h_key[pos], h_ref[pos], h_cell[pos] = h_key[parent], h_ref[parent], h_cell[parent]
         pos = parent
-    h_key[pos], h_tref[pos], h_cell[pos], h_aux[pos] = key, tref, cell, aux
+    h_key[pos], h_ref[pos], h_cell[pos] = key, ref, cell
 
 
 @njit(**_INLINE)
 def _sift_down(pos, size, heap):
-    h_key, h_tref, h_cell, h_aux = heap
-    key, tref, cell, aux = h_key[pos], h_tref[pos], h_cell[pos], h_aux[pos]
+    h_key, h_ref, h_cell = heap
+    key, ref, cell = h_key[pos], h_ref[pos], h_cell[pos]
     while True:
         first = 4 * pos + 1
         if first >= size:
@@ -271,9 +327,9 @@ def _sift_down(pos, size, heap):
                 child = other
         if best >= key:
             break
-        h_key[pos], h_tref[pos], h_cell[pos], h_aux[pos] = best, h_tref[child], h_cell[child], h_aux[child]
+        h_key[pos], h_ref[pos], h_cell[pos] = best, h_ref[child], h_cell[child]
         pos = child
-    h_key[pos], h_tref[pos], h_cell[pos], h_aux[pos] = key, tref, cell, aux
+    h_key[pos], h_ref[pos], h_cell[pos] = key, ref, cell
 
 
 @njit(**_INLINE)
@@ -284,49 +340,48 @@ def _count_burning(counters):
 
 
 @njit(**_INLINE)
-def _place(cell, k, t_ref, aux, useful, last, t, phase, heap, smoulder, counters):
-    """A cell not on the heap goes where its next event says: the heap, the smouldering list, or Ash."""
+def _place(cell, k, ref, useful, last, t, heap, smoulder, counters):
+    """A cell not on the heap goes where its next event says: the heap, the smouldering list, or
+    neither (Ash: every message gone, or a cell with no open move)."""
     packed = cell | np.int64(k) << _CLASS_SHIFT
     if useful < np.inf:
         size = counters[SIZE]
-        heap[0][size], heap[1][size], heap[2][size], heap[3][size] = useful, t_ref, packed, aux
+        heap[0][size], heap[1][size], heap[2][size] = useful, ref, packed
         _sift_up(size, heap)
         counters[SIZE] = size + 1
     elif last > t:
         n = counters[SMOULDERING]
-        smoulder[0][n], smoulder[1][n], smoulder[2][n], smoulder[3][n] = last, t_ref, packed, aux
+        smoulder[0][n], smoulder[1][n], smoulder[2][n] = last, ref, packed
         counters[SMOULDERING] = n + 1
-    else:
-        phase[cell] = ASH  # every message gone (or a cell with no neighbour): nothing left to send
     _count_burning(counters)
 
 
 @njit(**_INLINE)
-def ignite(cell, t, rows, cols, n_moves, arrival, phase, classes, tables, heap, smoulder, counters):
-    """Ignite ``cell`` at ``t`` if it is unburned (the heap and the list must have room for one entry)."""
-    if phase[cell] != UNBURNED:
+def ignite(cell, t, rows, cols, n_moves, slots, classes, tables, heap, smoulder, counters):
+    """Ignite ``cell`` at ``t`` (>= 0) if it is unburned (the heap and the list must have room for one entry)."""
+    if not _unburned(slots[cell]):
         return
-    arrival[cell] = t
+    t = t + 0.0  # an ignition at -0.0 would read as a claim (``_unburned``), and its ref as a kept row
+    slots[cell] = t
     counters[IGNITED] += 1
-    phase[cell] = BURNING
     k = classes[cell]
-    useful, last = _next(cell, k, t, -1, t, False, rows, cols, n_moves, phase, tables, arrival)
-    _place(cell, k, t, -1, useful, last, t, phase, heap, smoulder, counters)
+    useful, last = _next(cell, k, t, t, False, rows, cols, n_moves, tables, slots)
+    _place(cell, k, t, useful, last, t, heap, smoulder, counters)
 
 
 @njit(**_INLINE)
-def _ignite_cell(cell, t, rows, cols, n_moves, arrival, phase, classes, tables, heap, smoulder, counters):
+def _ignite_cell(cell, t, rows, cols, n_moves, slots, classes, tables, heap, smoulder, counters):
     """``ignite`` for the igniter's orders (called from Python)."""
-    ignite(cell, t, rows, cols, n_moves, arrival, phase, classes, tables, heap, smoulder, counters)
+    ignite(cell, t, rows, cols, n_moves, slots, classes, tables, heap, smoulder, counters)
 
 
 @njit(**_INLINE)
-def _run_events(t_limit, at_least_one, rows, cols, n_moves, arrival, phase, classes, tables, heap, smoulder,
+def _run_events(t_limit, at_least_one, rows, cols, n_moves, slots, classes, tables, heap, smoulder,
                counters, result):  # fmt: skip
     """Run every event before ``t_limit`` (and, with ``at_least_one``, the next one whatever its
     time). ``result`` gets [events run, time of the last]. Returns DONE, or NEED_ROOM when the heap
     or the smouldering list might overflow."""
-    h_key, h_tref, h_cell, h_aux = heap
+    h_key, h_ref, h_cell = heap
     heap_capacity = h_key.shape[0]
     smoulder_capacity = smoulder[0].shape[0]
     # An event ignites at most one cell per move (each an entry of the heap or the list), and its
@@ -342,11 +397,11 @@ def _run_events(t_limit, at_least_one, rows, cols, n_moves, arrival, phase, clas
             result[0] = sent
             result[1] = last_event
             return NEED_ROOM
-        packed, t_ref, aux = h_cell[0], h_tref[0], h_aux[0]
+        packed, ref = h_cell[0], h_ref[0]
         cell = packed & _CELL_MASK
         k = packed >> _CLASS_SHIFT
         # The smallest child of the top is likely the next event: fetch what it will read while this
-        # one runs (its neighbours' phases and slots, its rates row).
+        # one runs (its neighbours' slots, its rates row).
         size = counters[SIZE]
         if size > 1:
             child = 1
@@ -355,8 +410,7 @@ def _run_events(t_limit, at_least_one, rows, cols, n_moves, arrival, phase, clas
                     child = other
             ahead = h_cell[child] & _CELL_MASK
             for d in (-cols, 0, cols):
-                _prefetch(phase, ahead + d)
-                _prefetch(arrival, ahead + d)
+                _prefetch(slots, ahead + d)
             _prefetch(tables[1], (h_cell[child] >> _CLASS_SHIFT) * n_moves)
         row = cell // cols
         col = cell - row * cols
@@ -365,27 +419,27 @@ def _run_events(t_limit, at_least_one, rows, cols, n_moves, arrival, phase, clas
         useful = np.inf
         last = -np.inf
         for i in range(n_moves):
-            neighbour = _open_target(row, col, i, rows, cols, n_moves, phase)
+            neighbour = _open_target(row, col, i, rows, cols, n_moves, slots)
             if neighbour >= 0:
-                dep = _departure(i, k, t_ref, aux, tables)
+                dep = _departure(i, k, ref, tables)
                 if dep > last:
                     last = dep
-                if phase[neighbour] == UNBURNED:
+                if _unburned(slots[neighbour]):
                     if dep == t:
                         # New entries have keys >= t: the cell being run stays at the top.
-                        ignite(neighbour, t, rows, cols, n_moves, arrival, phase, classes, tables, heap, smoulder,
+                        ignite(neighbour, t, rows, cols, n_moves, slots, classes, tables, heap, smoulder,
                                counters)  # fmt: skip
-                    elif t < dep < np.inf and _claim(neighbour, dep, arrival) and dep < useful:
+                    elif t < dep < np.inf and _claim(neighbour, dep, slots) and dep < useful:
                         useful = dep
         if useful < np.inf:
             h_key[0] = useful
             _sift_down(0, counters[SIZE], heap)
         else:
             size = counters[SIZE] - 1
-            h_key[0], h_tref[0], h_cell[0], h_aux[0] = h_key[size], h_tref[size], h_cell[size], h_aux[size]
+            h_key[0], h_ref[0], h_cell[0] = h_key[size], h_ref[size], h_cell[size]
             counters[SIZE] = size
             _sift_down(0, size, heap)
-            _place(cell, k, t_ref, aux, useful, last, t, phase, heap, smoulder, counters)
+            _place(cell, k, ref, useful, last, t, heap, smoulder, counters)
         sent += 1
         last_event = t
     result[0] = sent
@@ -394,26 +448,25 @@ def _run_events(t_limit, at_least_one, rows, cols, n_moves, arrival, phase, clas
 
 
 @njit(**_JIT)
-def settle(t, phase, smoulder, counters, marks):
-    """Smouldering cells whose last message has left by ``t`` turn to Ash; ``marks[0]`` keeps the
-    latest such time (a transition of the model)."""
-    s_last, s_tref, s_cell, s_aux = smoulder
+def settle(t, smoulder, counters, marks):
+    """Smouldering cells whose last message has left by ``t`` turn to Ash, that is leave the list;
+    ``marks[0]`` keeps the latest such time (a transition of the model)."""
+    s_last, s_ref, s_cell = smoulder
     n = counters[SMOULDERING]
     j = 0
     while j < n:
         if s_last[j] <= t and s_last[j] < np.inf:  # a message that never leaves keeps its cell burning
-            phase[s_cell[j] & _CELL_MASK] = ASH
             if s_last[j] > marks[0]:
                 marks[0] = s_last[j]
             n -= 1
-            s_last[j], s_tref[j], s_cell[j], s_aux[j] = s_last[n], s_tref[n], s_cell[n], s_aux[n]
+            s_last[j], s_ref[j], s_cell[j] = s_last[n], s_ref[n], s_cell[n]
         else:
             j += 1
     counters[SMOULDERING] = n
 
 
 @njit(**_INLINE)
-def _keep_distances(e, t_change, packed, t_ref, aux, distances, rows, cols, n_moves, phase, old_tables, new_val,
+def _keep_distances(e, t_change, packed, ref, distances, rows, cols, n_moves, slots, old_tables, new_val,
                     new_done):  # fmt: skip
     """Row ``e`` of the new distances of an entry at a weather change (spec eq. 5)."""
     old_rates, old_val = old_tables[1], old_tables[2]
@@ -421,37 +474,38 @@ def _keep_distances(e, t_change, packed, t_ref, aux, distances, rows, cols, n_mo
     k = packed >> _CLASS_SHIFT
     row = cell // cols
     col = cell - row * cols
+    t_ref = ref if ref >= 0.0 else old_tables[4]
     done = 0
     for i in range(n_moves):
-        if _open_target(row, col, i, rows, cols, n_moves, phase) >= 0:
-            dep = _departure(i, k, t_ref, aux, old_tables)
+        if _open_target(row, col, i, rows, cols, n_moves, slots) >= 0:
+            dep = _departure(i, k, ref, old_tables)
             if dep <= t_change:  # gone at or before the change (the modular cell sends it first)
                 done |= 1 << i
                 new_val[e, i] = dep
             else:
-                dist = distances[i] if aux < 0 else old_val[aux, i]
+                dist = distances[i] if ref >= 0.0 else old_val[_kept_row(ref), i]
                 left = dist - old_rates[k, i] * (t_change - t_ref)
                 new_val[e, i] = left if left > 0.0 else 0.0
     new_done[e] = done
 
 
 @njit(**_INLINE)
-def _change_rates(t_change, distances, old_tables, new_tables, rows, cols, n_moves, arrival, phase, heap, smoulder,
-                  new_heap, new_smoulder, cells, counters, marks):  # fmt: skip
-    """A weather change at ``t_change``: each message not yet gone keeps the distance still to go
-    (spec eq. 5) and goes on at the new rate. Every burning cell (heap and smouldering list, whose
-    cells ``cells`` has room for) gets row e of the new tables' distances and is placed anew in
-    ``new_heap`` and ``new_smoulder``; the counters then describe those."""
+def _change_rates(t_change, distances, old_tables, new_tables, rows, cols, n_moves, slots, heap, smoulder, cells,
+                  counters, marks):  # fmt: skip
+    """A weather change at ``t_change`` (``new_tables[4]``): each message not yet gone keeps the distance
+    still to go (spec eq. 5) and goes on at the new rate. Every burning cell (heap and smouldering list,
+    whose cells ``cells`` has room for, and each array room for all of them) gets row e of the new
+    tables' distances and is placed anew in the same arrays: every entry is read before any is placed."""
     new_val, new_done = new_tables[2], new_tables[3]
     e = 0
     for j in range(counters[SIZE]):
-        _keep_distances(e, t_change, heap[2][j], heap[1][j], heap[3][j], distances, rows, cols, n_moves, phase,
-                        old_tables, new_val, new_done)  # fmt: skip
+        _keep_distances(e, t_change, heap[2][j], heap[1][j], distances, rows, cols, n_moves, slots, old_tables,
+                        new_val, new_done)  # fmt: skip
         cells[e] = heap[2][j]
         e += 1
     for j in range(counters[SMOULDERING]):
-        _keep_distances(e, t_change, smoulder[2][j], smoulder[1][j], smoulder[3][j], distances, rows, cols, n_moves,
-                        phase, old_tables, new_val, new_done)  # fmt: skip
+        _keep_distances(e, t_change, smoulder[2][j], smoulder[1][j], distances, rows, cols, n_moves, slots,
+                        old_tables, new_val, new_done)  # fmt: skip
         cells[e] = smoulder[2][j]
         e += 1
     counters[SIZE] = 0
@@ -466,31 +520,32 @@ def _change_rates(t_change, distances, old_tables, new_tables, rows, cols, n_mov
         for i in range(n_moves):
             r = row + d_row[i]
             c = col + d_col[i]
-            if 0 <= r < rows and 0 <= c < cols and phase[r * cols + c] == UNBURNED:
-                arrival[r * cols + c] = np.nan
+            if 0 <= r < rows and 0 <= c < cols and _unburned(slots[r * cols + c]):
+                slots[r * cols + c] = np.nan
     for j in range(e):
         cell = cells[j] & _CELL_MASK
         k = cells[j] >> _CLASS_SHIFT
-        useful, last = _next(cell, k, t_change, j, t_change, False, rows, cols, n_moves, phase, new_tables, arrival)
+        ref = _kept_ref(j)
+        useful, last = _next(cell, k, ref, t_change, False, rows, cols, n_moves, new_tables, slots)
         if useful == np.inf and last <= t_change and last > marks[0]:
             marks[0] = last  # its last message left at the change: Ash then
-        _place(cell, k, t_change, j, useful, last, t_change, phase, new_heap, new_smoulder, counters)
+        _place(cell, k, ref, useful, last, t_change, heap, smoulder, counters)
 
 
 @njit(**_INLINE)
-def _sent_by(t, rows, cols, n_moves, phase, tables, s_tref, s_cell, s_aux, count, out_cells, out_sent, e, latest):
+def _sent_by(t, rows, cols, n_moves, slots, tables, s_ref, s_cell, count, out_cells, out_sent, e, latest):
     for j in range(count):
-        t_ref, packed, aux = s_tref[j], s_cell[j], s_aux[j]
+        ref, packed = s_ref[j], s_cell[j]
         cell = packed & _CELL_MASK
         k = packed >> _CLASS_SHIFT
         row = cell // cols
         col = cell - row * cols
         sent = 0
         for i in range(n_moves):
-            if _open_target(row, col, i, rows, cols, n_moves, phase) < 0:
+            if _open_target(row, col, i, rows, cols, n_moves, slots) < 0:
                 sent += 1
             else:
-                dep = _departure(i, k, t_ref, aux, tables)
+                dep = _departure(i, k, ref, tables)
                 if dep <= t and dep < np.inf:  # a message that never leaves is not sent, even at t = inf
                     sent += 1
                     if dep > latest:
@@ -502,15 +557,15 @@ def _sent_by(t, rows, cols, n_moves, phase, tables, s_tref, s_cell, s_aux, count
 
 
 @njit(**_INLINE)
-def _messages_sent(t, rows, cols, n_moves, phase, tables, heap, smoulder, counters, out_cells, out_sent):
+def _messages_sent(t, rows, cols, n_moves, slots, tables, heap, smoulder, counters, out_cells, out_sent):
     """For each burning cell (heap, then smouldering list), how many of its K messages have left by
     ``t``, a message to outside the grid or along a closed move counting as sent (as in the modular
     form). Returns the time the last of them left (-inf if none): the skipped messages are
     transitions of the modular form too."""
-    e, latest = _sent_by(t, rows, cols, n_moves, phase, tables, heap[1], heap[2], heap[3], counters[SIZE], out_cells,
+    e, latest = _sent_by(t, rows, cols, n_moves, slots, tables, heap[1], heap[2], counters[SIZE], out_cells,
                          out_sent, 0, -np.inf)  # fmt: skip
-    e, latest = _sent_by(t, rows, cols, n_moves, phase, tables, smoulder[1], smoulder[2], smoulder[3],
-                         counters[SMOULDERING], out_cells, out_sent, e, latest)  # fmt: skip
+    e, latest = _sent_by(t, rows, cols, n_moves, slots, tables, smoulder[1], smoulder[2], counters[SMOULDERING],
+                         out_cells, out_sent, e, latest)  # fmt: skip
     return latest
 
 
@@ -542,28 +597,28 @@ def _compiled(n_moves: int) -> Front:
     fingerprint = _tables_fingerprint(n_moves)
 
     @njit(**_JIT)
-    def ignite_cell(cell, t, rows, cols, arrival, phase, classes, tables, heap, smoulder, counters):
+    def ignite_cell(cell, t, rows, cols, slots, classes, tables, heap, smoulder, counters):
         fingerprint  # noqa: B018 - a free variable: part of numba's cache key (see above)
-        _ignite_cell(cell, t, rows, cols, n_moves, arrival, phase, classes, tables, heap, smoulder, counters)
+        _ignite_cell(cell, t, rows, cols, n_moves, slots, classes, tables, heap, smoulder, counters)
 
     @njit(**_JIT)
-    def run_events(t_limit, at_least_one, rows, cols, arrival, phase, classes, tables, heap, smoulder, counters,
+    def run_events(t_limit, at_least_one, rows, cols, slots, classes, tables, heap, smoulder, counters,
                    result):  # fmt: skip
         fingerprint  # noqa: B018
-        return _run_events(t_limit, at_least_one, rows, cols, n_moves, arrival, phase, classes, tables, heap,
+        return _run_events(t_limit, at_least_one, rows, cols, n_moves, slots, classes, tables, heap,
                            smoulder, counters, result)  # fmt: skip
 
     @njit(**_JIT)
-    def change_rates(t_change, distances, old_tables, new_tables, rows, cols, arrival, phase, heap, smoulder,
-                     new_heap, new_smoulder, cells, counters, marks):  # fmt: skip
+    def change_rates(t_change, distances, old_tables, new_tables, rows, cols, slots, heap, smoulder, cells, counters,
+                     marks):  # fmt: skip
         fingerprint  # noqa: B018
-        _change_rates(t_change, distances, old_tables, new_tables, rows, cols, n_moves, arrival, phase, heap,
-                      smoulder, new_heap, new_smoulder, cells, counters, marks)  # fmt: skip
+        _change_rates(t_change, distances, old_tables, new_tables, rows, cols, n_moves, slots, heap, smoulder, cells,
+                      counters, marks)  # fmt: skip
 
     @njit(**_JIT)
-    def messages_sent(t, rows, cols, phase, tables, heap, smoulder, counters, out_cells, out_sent):
+    def messages_sent(t, rows, cols, slots, tables, heap, smoulder, counters, out_cells, out_sent):
         fingerprint  # noqa: B018
-        return _messages_sent(t, rows, cols, n_moves, phase, tables, heap, smoulder, counters, out_cells, out_sent)
+        return _messages_sent(t, rows, cols, n_moves, slots, tables, heap, smoulder, counters, out_cells, out_sent)
 
     return Front(ignite_cell, run_events, change_rates, messages_sent)
 

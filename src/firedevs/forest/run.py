@@ -13,7 +13,6 @@ import numpy as np
 
 from firedevs.devs import INFINITY, Coupled, Simulator
 from firedevs.fire import FuelMoisture, Neighbourhood
-from firedevs.forest import _front
 from firedevs.forest.cell import Ash, Burning, ForestCellSpace, Nonflammable, build_coupled_model
 from firedevs.forest.cellspace import CellSpaceState, ForestCellSpaceAtomic, TimePrecision, build_atomic_model
 from firedevs.forest.result import CellPhase, FireResult, burning_phase
@@ -91,16 +90,13 @@ class _AtomicReader:
         return self.space.state  # type: ignore[no-any-return]
 
     def arrival(self) -> np.ndarray:
-        return self.state.arrival.astype(np.float64)
+        return self.state.arrival.astype(np.float64, copy=False)
 
     def phases(self, time_s: float) -> np.ndarray:
         """The map at ``time_s``, the time the simulation has reached: a burning cell's sub-phase
         counts the messages it has sent by then (the front skips those to burning neighbours)."""
-        state = self.state
-        cells, sent, _ = state.messages_sent(time_s)  # first: it settles the cells that turned to Ash
-        phases = np.zeros(state.phase.shape, dtype=np.uint8)
-        phases[state.phase == _front.NONFLAMMABLE] = CellPhase.NONFLAMMABLE
-        phases[state.phase == _front.ASH] = CellPhase.ASH
+        # Every ignited cell is Ash but the burning ones, whose sub-phases are written over it.
+        phases, cells, sent = self.state.phases(time_s, CellPhase.UNBURNED, CellPhase.NONFLAMMABLE, CellPhase.ASH)
         phases[cells] = self.burning_by_sent[sent]
         return phases
 
@@ -108,7 +104,7 @@ class _AtomicReader:
         return self.state.end_time_s(time_s)
 
     def burned_count(self) -> int:
-        return int(np.count_nonzero(~np.isnan(self.state.arrival)))
+        return self.state.ignited_count
 
 
 def build_model(scenario: Scenario, form: Form, precision: TimePrecision = TimePrecision.FLOAT64) -> tuple[Coupled, _CoupledReader | _AtomicReader]:
