@@ -38,18 +38,15 @@ import numpy as np
 
 from firedevs.errors import DataFileError, ScenarioError
 from firedevs.fire import DeadMoistureModel, FuelMoisture, MoistureSite, Neighbourhood, condition_dead_moistures
+from firedevs.forest._toml import check_keys, choice, file_path, neighbourhood_at
 from firedevs.forest.scenario import (
     BUILTIN_SCENARIOS,
     MOISTURE_MODEL_KEY,
     Ignition,
     Scenario,
     WeatherEntry,
-    _array_of_tables,
-    _check_keys,
-    _choice,
-    _landscape_from,
-    _neighbourhood,
-    _path,
+    barrier_paths_from_document,
+    landscape_from_document,
     load_scenario,
     read_scenario_document,
 )
@@ -263,36 +260,33 @@ def load_scenario_with_warnings(source: str | os.PathLike[str]) -> tuple[Scenari
 def farsite_run_from_document(document: Mapping[str, Any], base_dir: Path) -> FarsiteRun:
     """[farsite] input, lcp, ignition; optional [moisture] model, [[barrier]] path, [landscape] for lcp,
     [run] neighbourhood."""
-    _check_keys("scenario", document, ("name", "farsite"), _FARSITE_TOP[2:])
+    check_keys("scenario", document, ("name", "farsite"), _FARSITE_TOP[2:])
     table = document["farsite"]
     if not isinstance(table, dict):
         raise ScenarioError(f"farsite: must be a table [farsite], got {type(table).__name__}")
-    _check_keys("[farsite]", table, *_FARSITE_KEYS)
+    check_keys("[farsite]", table, *_FARSITE_KEYS)
     moisture = document.get("moisture", {})
     if not isinstance(moisture, dict):
         raise ScenarioError(f"moisture: must be a table [moisture], got {type(moisture).__name__}")
-    _check_keys("[moisture]", moisture, (), (MOISTURE_MODEL_KEY,))
-    model = DeadMoistureModel(_choice(f"[moisture] {MOISTURE_MODEL_KEY}",
-                                      moisture.get(MOISTURE_MODEL_KEY, DeadMoistureModel.FARSITE_NELSON_2000.value),
-                                      tuple(m.value for m in DeadMoistureModel)))  # fmt: skip
+    check_keys("[moisture]", moisture, (), (MOISTURE_MODEL_KEY,))
+    model = DeadMoistureModel(choice(f"[moisture] {MOISTURE_MODEL_KEY}",
+                                     moisture.get(MOISTURE_MODEL_KEY, DeadMoistureModel.FARSITE_NELSON_2000.value),
+                                     tuple(m.value for m in DeadMoistureModel)))  # fmt: skip
     run = document.get("run", {})
     if not isinstance(run, dict):
         raise ScenarioError(f"run: must be a table [run], got {type(run).__name__}")
     # The project's own files give the times and report times; only the neighbourhood is firedevs' choice.
-    _check_keys("[run] (of a [farsite] scenario)", run, (), _FARSITE_RUN_KEYS)
-    neighbourhood = _neighbourhood("[run] neighbourhood", run.get("neighbourhood", Neighbourhood.MOORE_8))
+    check_keys("[run] (of a [farsite] scenario)", run, (), _FARSITE_RUN_KEYS)
+    neighbourhood = neighbourhood_at("[run] neighbourhood", run.get("neighbourhood", Neighbourhood.MOORE_8))
     if ("lcp" in table) == ("landscape" in document):
         raise ScenarioError("[farsite]: give the landscape either as [farsite] lcp or as a [landscape] table")
-    landscape = _landscape_from(document, base_dir) if "landscape" in document else None
-    barriers = []
-    if "barrier" in document:
-        barriers = [_path(f"[[barrier]] {number}: path", entry["path"], base_dir)
-                    for number, entry in enumerate(_array_of_tables(document, "barrier"), start=1)]  # fmt: skip
+    landscape = landscape_from_document(document, base_dir) if "landscape" in document else None
+    barriers = barrier_paths_from_document(document, base_dir)
     return farsite_scenario(
-        _path("[farsite] input", table["input"], base_dir),
-        lcp=_path("[farsite] lcp", table["lcp"], base_dir) if "lcp" in table else None,
+        file_path("[farsite] input", table["input"], base_dir),
+        lcp=file_path("[farsite] lcp", table["lcp"], base_dir) if "lcp" in table else None,
         landscape=landscape,
-        ignition=_path("[farsite] ignition", table["ignition"], base_dir) if "ignition" in table else None,
+        ignition=file_path("[farsite] ignition", table["ignition"], base_dir) if "ignition" in table else None,
         barriers=barriers,
         dead_moisture=model,
         name=document["name"],

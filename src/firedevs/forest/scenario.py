@@ -19,7 +19,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from types import MappingProxyType
-from typing import Any, NoReturn
+from typing import Any
 
 import numpy as np
 
@@ -34,8 +34,8 @@ from firedevs.fire import (
     WindHeight,
     WindLimit,
     get_fuel_model,
-    neighbourhood_of,
 )
+from firedevs.forest._toml import check_keys, choice, describe, fail, file_path, neighbourhood_at, reason
 from firedevs.gis import NO_FUEL, GeoReference, Landscape, LandscapeSource, SlopeUnits, read_landscape, read_raster
 
 
@@ -201,8 +201,8 @@ class Scenario:
         # Normalise as well as check: ints and floats of the right Python type, tuples, angles in [0, 360),
         # nonflammable cells sorted and unique, so that equal scenarios compare equal.
         if not isinstance(self.name, str) or not _NAME.fullmatch(self.name):
-            _fail("name", f"must be 1 to 64 letters, digits, '.', '_' or '-', not starting with '.', '_' "
-                          f"or '-', got {_describe(self.name)}")  # fmt: skip
+            fail("name", f"must be 1 to 64 letters, digits, '.', '_' or '-', not starting with '.', '_' "
+                         f"or '-', got {describe(self.name)}")  # fmt: skip
         if self.landscape is None:
             grid = _grid(self.grid)
             _set(self, "fuel_model", _fuel(self.fuel_model))
@@ -224,7 +224,7 @@ class Scenario:
         if self.length_to_breadth is not None:
             _set(self, "length_to_breadth", _real("[run] length_to_breadth", self.length_to_breadth, low=1.0))
         _check_spread_options(self)
-        _set(self, "neighbourhood", _neighbourhood("[run] neighbourhood", self.neighbourhood))
+        _set(self, "neighbourhood", neighbourhood_at("[run] neighbourhood", self.neighbourhood))
         if self.ensemble is not None:
             _check_ensemble(self)
 
@@ -272,27 +272,13 @@ def _set(scenario: Scenario, name: str, value: object) -> None:
     object.__setattr__(scenario, name, value)  # the dataclass is frozen; this is its own normalisation
 
 
-def _fail(where: str, message: str) -> NoReturn:
-    raise ScenarioError(f"{where}: {message}")
-
-
-_TOML_TYPE_NAMES = {bool: "a boolean", int: "an integer", float: "a float", str: "a string", list: "an array",
-                    tuple: "an array", dict: "a table"}  # fmt: skip
-
-
-def _describe(value: object) -> str:
-    """A value and its type in TOML's words: "'12' (a string)"."""
-    kind = next((name for kind, name in _TOML_TYPE_NAMES.items() if type(value) is kind), type(value).__name__)
-    return f"{value!r} ({kind})"
-
-
 def _integer(where: str, value: object, *, low: int | None = None) -> int:
     # bool is an int subclass in Python, but `rows = true` is a mistake, not 1.
     if isinstance(value, bool) or not isinstance(value, numbers.Integral):
-        _fail(where, f"must be an integer, got {_describe(value)}")
+        fail(where, f"must be an integer, got {describe(value)}")
     number = int(value)
     if low is not None and number < low:
-        _fail(where, f"must be an integer >= {low}, got {number}")
+        fail(where, f"must be an integer >= {low}, got {number}")
     return number
 
 
@@ -301,16 +287,16 @@ def _real(
 ) -> float:
     """A finite float in [low, ...), (above, ...) and (..., below) as given."""
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        _fail(where, f"must be a number, got {_describe(value)}")
+        fail(where, f"must be a number, got {describe(value)}")
     number = float(value)
     if not math.isfinite(number):
-        _fail(where, f"must be a finite number, got {number}")
+        fail(where, f"must be a finite number, got {number}")
     if low is not None and number < low:
-        _fail(where, f"must be >= {low:g}, got {number:g}")
+        fail(where, f"must be >= {low:g}, got {number:g}")
     if above is not None and number <= above:
-        _fail(where, f"must be > {above:g}, got {number:g}")
+        fail(where, f"must be > {above:g}, got {number:g}")
     if below is not None and number >= below:
-        _fail(where, f"must be < {below:g}, got {number:g}")
+        fail(where, f"must be < {below:g}, got {number:g}")
     return number
 
 
@@ -323,53 +309,45 @@ def _angle(where: str, value: object) -> float:
 
 def _grid(grid: object) -> Grid:
     if not isinstance(grid, Grid):
-        _fail("[grid]", f"must be a Grid, got {_describe(grid)}")
+        fail("[grid]", f"must be a Grid, got {describe(grid)}")
     checked = Grid(
         rows=_integer("[grid] rows", grid.rows, low=1),
         cols=_integer("[grid] cols", grid.cols, low=1),
         cell_size_m=_real("[grid] cell_size_m", grid.cell_size_m, above=0.0, below=_MAX_CELL_SIZE_M),
     )
     if checked.rows * checked.cols > _MAX_CELLS:
-        _fail("[grid]", f"rows x cols must be at most {_MAX_CELLS:,} cells, got {checked.rows * checked.cols:,}")
+        fail("[grid]", f"rows x cols must be at most {_MAX_CELLS:,} cells, got {checked.rows * checked.cols:,}")
     return checked
 
 
 def _landscape_grid(landscape: object, grid: object, fuel_model: object, terrain: object) -> Grid:
     """The grid of a per-cell landscape; a uniform fuel or terrain beside it would be ignored, so it is refused."""
     if not isinstance(landscape, Landscape):
-        _fail("[landscape]", f"must be a Landscape, got {_describe(landscape)}")
+        fail("[landscape]", f"must be a Landscape, got {describe(landscape)}")
     if fuel_model is not None:
-        _fail("[fuel]", "a scenario with a [landscape] takes its fuel from the landscape's fuel layer")
+        fail("[fuel]", "a scenario with a [landscape] takes its fuel from the landscape's fuel layer")
     if terrain is not None:
-        _fail("[terrain]", "a scenario with a [landscape] takes its slope and aspect from the landscape's layers")
+        fail("[terrain]", "a scenario with a [landscape] takes its slope and aspect from the landscape's layers")
     derived = _grid(Grid(landscape.rows, landscape.cols, landscape.cell_size_m))
     if grid is not None and grid != derived:
-        _fail("[grid]", f"a scenario with a [landscape] takes its grid from the landscape's rasters "
-                        f"({derived}), got {_describe(grid)}")  # fmt: skip
+        fail("[grid]", f"a scenario with a [landscape] takes its grid from the landscape's rasters "
+                       f"({derived}), got {describe(grid)}")  # fmt: skip
     return derived
-
-
-def _neighbourhood(where: str, value: object) -> Neighbourhood:
-    """A neighbourhood from its member or its count of cells (`firedevs.fire.neighbourhood_of`), at ``where``."""
-    try:
-        return neighbourhood_of(value)
-    except FireInputError as error:
-        _fail(where, _reason(error))
 
 
 def _check_spread_options(scenario: Scenario) -> None:
     for key, kind in (("wind_height", WindHeight), ("wind_limit", WindLimit),
                       ("herbaceous_transfer", HerbaceousTransfer)):  # fmt: skip
         if not isinstance(getattr(scenario, key), kind):
-            _fail(f"[spread] {key}", f"must be a {kind.__name__}, got {_describe(getattr(scenario, key))}")
+            fail(f"[spread] {key}", f"must be a {kind.__name__}, got {describe(getattr(scenario, key))}")
     factor = scenario.wind_adjustment_factor
     if factor is not None:
         if scenario.wind_height is WindHeight.MIDFLAME:
-            _fail("[spread] wind_adjustment_factor", "applies to 20-ft or 10-m winds only; the winds are midflame "
-                                                     "winds (set [spread] wind_height)")  # fmt: skip
+            fail("[spread] wind_adjustment_factor", "applies to 20-ft or 10-m winds only; the winds are midflame "
+                                                    "winds (set [spread] wind_height)")  # fmt: skip
         factor = _real("[spread] wind_adjustment_factor", factor, above=0.0)
         if factor > 1.0:
-            _fail("[spread] wind_adjustment_factor", f"must be in (0, 1] (midflame over 20-ft wind), got {factor:g}")
+            fail("[spread] wind_adjustment_factor", f"must be in (0, 1] (midflame over 20-ft wind), got {factor:g}")
         _set(scenario, "wind_adjustment_factor", factor)
 
 
@@ -378,28 +356,23 @@ def _fuel(code: object) -> int:
     try:
         get_fuel_model(number)
     except FireInputError as error:
-        _fail("[fuel] model", _reason(error))
+        fail("[fuel] model", reason(error))
     return number
-
-
-def _reason(error: FireInputError) -> str:
-    """The fire package's message without its own argument prefix, to be restated with the scenario key."""
-    return str(error).removeprefix(f"{error.argument}: ")
 
 
 def _moisture(moisture: object, where: str = "[moisture]") -> FuelMoisture:
     if not isinstance(moisture, FuelMoisture):
-        _fail(where, f"must be a FuelMoisture, got {_describe(moisture)}")
+        fail(where, f"must be a FuelMoisture, got {describe(moisture)}")
     for key in _MOISTURE_KEYS:
         # FuelMoisture also takes rasters; a scenario's landscape is uniform (rasters come with the GIS layer).
         if not isinstance(getattr(moisture, key), float):
-            _fail(f"{where} {key}", f"must be one number, got {_describe(getattr(moisture, key))}")
+            fail(f"{where} {key}", f"must be one number, got {describe(getattr(moisture, key))}")
     return moisture
 
 
 def _terrain(terrain: object) -> Terrain:
     if not isinstance(terrain, Terrain):
-        _fail("[terrain]", f"must be a Terrain, got {_describe(terrain)}")
+        fail("[terrain]", f"must be a Terrain, got {describe(terrain)}")
     return Terrain(
         slope_deg=_real("[terrain] slope_deg", terrain.slope_deg, low=0.0, below=_MAX_SLOPE_DEG),
         aspect_deg=_angle("[terrain] aspect_deg", terrain.aspect_deg),
@@ -408,11 +381,11 @@ def _terrain(terrain: object) -> Terrain:
 
 def _entries(where: str, entries: object, kind: type) -> tuple[Any, ...]:
     if isinstance(entries, (str, bytes, Mapping)) or not hasattr(entries, "__iter__"):
-        _fail(where, f"must be a sequence of {kind.__name__}, got {_describe(entries)}")
+        fail(where, f"must be a sequence of {kind.__name__}, got {describe(entries)}")
     items = tuple(entries)
     for number, item in enumerate(items, start=1):
         if not isinstance(item, kind):
-            _fail(f"{where} {number}", f"must be a {kind.__name__}, got {_describe(item)}")
+            fail(f"{where} {number}", f"must be a {kind.__name__}, got {describe(item)}")
     return items
 
 
@@ -422,11 +395,11 @@ def _weather(entries: object) -> tuple[WeatherEntry, ...]:
         where = f"[[weather]] {number}"
         time = _real(f"{where}: time_s", entry.time_s, low=0.0)
         if number == 1 and time != 0.0:
-            _fail(f"{where}: time_s", f"the first weather entry must be at time 0 (the weather in force when "
-                                      f"the fire starts), got {time:g}")  # fmt: skip
+            fail(f"{where}: time_s", f"the first weather entry must be at time 0 (the weather in force when "
+                                     f"the fire starts), got {time:g}")  # fmt: skip
         if stream and time <= stream[-1].time_s:
-            _fail(f"{where}: time_s", f"{time:g} is not after the previous entry's {stream[-1].time_s:g}; the "
-                                      "weather stream must be sorted by time, strictly increasing")  # fmt: skip
+            fail(f"{where}: time_s", f"{time:g} is not after the previous entry's {stream[-1].time_s:g}; the "
+                                     "weather stream must be sorted by time, strictly increasing")  # fmt: skip
         stream.append(WeatherEntry(
             time_s=time,
             wind_speed_mps=_real(f"{where}: wind_speed_mps", entry.wind_speed_mps, low=0.0, below=_MAX_WIND_MPS),
@@ -434,25 +407,25 @@ def _weather(entries: object) -> tuple[WeatherEntry, ...]:
             moisture=None if entry.moisture is None else _moisture(entry.moisture, f"{where}: moisture"),
         ))  # fmt: skip
     if not stream:
-        _fail("[[weather]]", "at least one weather entry is required, at time 0")
+        fail("[[weather]]", "at least one weather entry is required, at time 0")
     return tuple(stream)
 
 
 def _inside(where: str, row: int, col: int, grid: Grid) -> None:
     if not 0 <= row < grid.rows:
-        _fail(where, f"row {row} is outside the grid (rows 0..{grid.rows - 1})")
+        fail(where, f"row {row} is outside the grid (rows 0..{grid.rows - 1})")
     if not 0 <= col < grid.cols:
-        _fail(where, f"col {col} is outside the grid (cols 0..{grid.cols - 1})")
+        fail(where, f"col {col} is outside the grid (cols 0..{grid.cols - 1})")
 
 
 def _cells(cells: object, grid: Grid) -> tuple[tuple[int, int], ...]:
     where = "[nonflammable] cells"
     if isinstance(cells, (str, bytes, Mapping)) or not hasattr(cells, "__iter__"):
-        _fail(where, f"must be a sequence of [row, col] pairs, got {_describe(cells)}")
+        fail(where, f"must be a sequence of [row, col] pairs, got {describe(cells)}")
     checked = set()
     for number, cell in enumerate(cells, start=1):
         if isinstance(cell, (str, bytes, Mapping)) or not hasattr(cell, "__len__") or len(cell) != 2:
-            _fail(f"{where} {number}", f"must be a pair [row, col], got {_describe(cell)}")
+            fail(f"{where} {number}", f"must be a pair [row, col], got {describe(cell)}")
         row = _integer(f"{where} {number}: row", cell[0])
         col = _integer(f"{where} {number}: col", cell[1])
         _inside(f"{where} {number}", row, col, grid)
@@ -470,29 +443,29 @@ def _ignitions(
         col = _integer(f"{where}: col", entry.col)
         _inside(where, row, col, grid)
         if (row, col) in nonflammable:
-            _fail(where, f"cell (row {row}, col {col}) is nonflammable and cannot be ignited")
+            fail(where, f"cell (row {row}, col {col}) is nonflammable and cannot be ignited")
         if landscape is not None and landscape.nonflammable_at(row, col):
-            _fail(where, f"cell (row {row}, col {col}) is nonflammable in the landscape's fuel layer (code "
-                         f"{int(landscape.fuel[row, col])}: no data or nonburnable) and cannot be ignited")  # fmt: skip
+            fail(where, f"cell (row {row}, col {col}) is nonflammable in the landscape's fuel layer (code "
+                        f"{int(landscape.fuel[row, col])}: no data or nonburnable) and cannot be ignited")  # fmt: skip
         ignitions.append(Ignition(row=row, col=col, time_s=_real(f"{where}: time_s", entry.time_s, low=0.0)))
     if not ignitions:
-        _fail("[[ignition]]", "at least one ignition is required")
+        fail("[[ignition]]", "at least one ignition is required")
     return tuple(ignitions)
 
 
 def _report_times(times: object, until_s: float | None) -> tuple[float, ...]:
     where = "[run] report_times_s"
     if isinstance(times, (str, bytes, Mapping)) or not hasattr(times, "__iter__"):
-        _fail(where, f"must be an array of times in seconds, got {_describe(times)}")
+        fail(where, f"must be an array of times in seconds, got {describe(times)}")
     checked: list[float] = []
     for number, value in enumerate(times, start=1):
         time = _real(f"{where} {number}", value, low=0.0)
         if checked and time <= checked[-1]:
-            _fail(f"{where} {number}", f"{time:g} is not after the previous {checked[-1]:g}; report times "
-                                       "must be sorted and unique")  # fmt: skip
+            fail(f"{where} {number}", f"{time:g} is not after the previous {checked[-1]:g}; report times "
+                                      "must be sorted and unique")  # fmt: skip
         # Past `until_s` the state of the fire is not simulated, so no map of it can be drawn.
         if until_s is not None and time > until_s:
-            _fail(f"{where} {number}", f"{time:g} is after [run] until_s = {until_s:g}")
+            fail(f"{where} {number}", f"{time:g} is after [run] until_s = {until_s:g}")
         checked.append(time)
     return tuple(checked)
 
@@ -502,16 +475,16 @@ def _report_times(times: object, until_s: float | None) -> tuple[float, ...]:
 
 def _input_spread(where: str, value: object) -> InputSpread:
     if not isinstance(value, InputSpread):
-        _fail(where, f"must be an InputSpread, got {_describe(value)}")
+        fail(where, f"must be an InputSpread, got {describe(value)}")
     if not isinstance(value.distribution, Distribution):
-        _fail(f"{where} distribution", f"must be a Distribution, got {_describe(value.distribution)}")
+        fail(f"{where} distribution", f"must be a Distribution, got {describe(value.distribution)}")
     return InputSpread(value.distribution, _real(f"{where} spread", value.spread, low=0.0))
 
 
 def _check_ensemble(scenario: Scenario) -> None:
     inputs = scenario.ensemble
     if not isinstance(inputs, EnsembleInputs):
-        _fail("[ensemble]", f"must be an EnsembleInputs, got {_describe(inputs)}")
+        fail("[ensemble]", f"must be an EnsembleInputs, got {describe(inputs)}")
     checked = {key: None if getattr(inputs, key) is None else _input_spread(f"[ensemble] {key}", getattr(inputs, key))
                for key in ("wind_speed_mps", "wind_from_deg", "dead_moisture")}  # fmt: skip
     ignition = inputs.ignition
@@ -523,36 +496,36 @@ def _check_ensemble(scenario: Scenario) -> None:
 def _random_ignition(ignition: object, scenario: Scenario) -> RandomIgnition:
     where = "[ensemble.ignition]"
     if not isinstance(ignition, RandomIgnition) or not isinstance(ignition.area, IgnitionArea):
-        _fail(where, f"must be a RandomIgnition, got {_describe(ignition)}")
+        fail(where, f"must be a RandomIgnition, got {describe(ignition)}")
     grid = scenario.grid
     key = f"{where} {ignition.area.value}"
     weights = None
     if ignition.area is IgnitionArea.RECTANGLE:
         if ignition.rectangle is None or len(ignition.rectangle) != 4:
-            _fail(key, f"must be (row_min, row_max, col_min, col_max), got {_describe(ignition.rectangle)}")
+            fail(key, f"must be (row_min, row_max, col_min, col_max), got {describe(ignition.rectangle)}")
         row_min, row_max, col_min, col_max = (_integer(f"{key} {name}", value, low=0) for name, value in
                                               zip(("row_min", "row_max", "col_min", "col_max"), ignition.rectangle))  # fmt: skip
         if not (row_min <= row_max < grid.rows and col_min <= col_max < grid.cols):
-            _fail(key, f"rows {row_min} to {row_max}, cols {col_min} to {col_max} must be in order and inside the "
-                       f"grid (rows 0 to {grid.rows - 1}, cols 0 to {grid.cols - 1})")  # fmt: skip
+            fail(key, f"rows {row_min} to {row_max}, cols {col_min} to {col_max} must be in order and inside the "
+                      f"grid (rows 0 to {grid.rows - 1}, cols 0 to {grid.cols - 1})")  # fmt: skip
         mask = np.zeros((grid.rows, grid.cols), dtype=bool)
         mask[row_min : row_max + 1, col_min : col_max + 1] = True
         checked = replace(ignition, rectangle=(row_min, row_max, col_min, col_max))
     elif ignition.area is IgnitionArea.RASTER:
         if not isinstance(ignition.raster, Path):
-            _fail(key, f"must be a path to a GeoTIFF, got {_describe(ignition.raster)}")
+            fail(key, f"must be a path to a GeoTIFF, got {describe(ignition.raster)}")
         try:
             values, georef = read_raster(ignition.raster, "ignition probability")
         except DataFileError as error:
-            _fail(key, str(error))
+            fail(key, str(error))
         if values.shape != (grid.rows, grid.cols):
-            _fail(key, f"the raster has {values.shape[0]} x {values.shape[1]} cells, the grid {grid.rows} x {grid.cols}")
+            fail(key, f"the raster has {values.shape[0]} x {values.shape[1]} cells, the grid {grid.rows} x {grid.cols}")
         if scenario.landscape is not None and not np.allclose(georef.transform, scenario.georeference().transform,
                                                                rtol=0.0, atol=1e-6 * grid.cell_size_m):  # fmt: skip
-            _fail(key, f"the raster's grid {georef.transform} is not the landscape's {scenario.georeference().transform}")
+            fail(key, f"the raster's grid {georef.transform} is not the landscape's {scenario.georeference().transform}")
         values = np.where(np.isnan(values), 0.0, values)  # no data: never drawn
         if np.any(values < 0.0) or not np.all(np.isfinite(values)):
-            _fail(key, "weights must be finite and >= 0 (no data counts as 0)")
+            fail(key, "weights must be finite and >= 0 (no data counts as 0)")
         mask = values > 0.0
         weights = values
         checked = ignition
@@ -563,8 +536,8 @@ def _random_ignition(ignition: object, scenario: Scenario) -> RandomIgnition:
     flammable = mask & ~np.asarray(scenario.cell_landscape().nonflammable())
     cells = np.argwhere(flammable).astype(np.int64)
     if cells.shape[0] < count:
-        _fail(key, f"holds {cells.shape[0]} flammable cell(s) with a weight > 0; {count} ignition(s) per run "
-                   "need at least as many")  # fmt: skip
+        fail(key, f"holds {cells.shape[0]} flammable cell(s) with a weight > 0; {count} ignition(s) per run "
+                  "need at least as many")  # fmt: skip
     checked = replace(checked, count=count)
     _set(checked, "cells", cells)
     if weights is not None:
@@ -576,11 +549,11 @@ def _random_ignition(ignition: object, scenario: Scenario) -> RandomIgnition:
 def _vertices(key: str, ignition: RandomIgnition, scenario: Scenario) -> tuple[tuple[float, float], ...]:
     vertices = ignition.vertices
     if isinstance(vertices, (str, bytes)) or not hasattr(vertices, "__iter__") or len(vertices) < 3:
-        _fail(key, f"must be an array of at least 3 vertices, got {_describe(vertices)}")
+        fail(key, f"must be an array of at least 3 vertices, got {describe(vertices)}")
     checked = []
     for number, vertex in enumerate(vertices, start=1):
         if isinstance(vertex, (str, bytes)) or not hasattr(vertex, "__len__") or len(vertex) != 2:
-            _fail(f"{key} {number}", f"must be a pair of numbers, got {_describe(vertex)}")
+            fail(f"{key} {number}", f"must be a pair of numbers, got {describe(vertex)}")
         checked.append((_real(f"{key} {number}", vertex[0]), _real(f"{key} {number}", vertex[1])))
     grid_vertices = _grid_vertices(replace(ignition, vertices=tuple(checked)), scenario)
     rows, cols = scenario.grid.rows, scenario.grid.cols
@@ -589,7 +562,7 @@ def _vertices(key: str, ignition: RandomIgnition, scenario: Scenario) -> tuple[t
             a, _, c, _, e, f = scenario.georeference().transform
             extent = (f"rows 0 to {rows}, cols 0 to {cols}" if ignition.area is IgnitionArea.POLYGON_CELLS else
                       f"x from {c:.10g} to {c + a * cols:.10g}, y from {f + e * rows:.10g} to {f:.10g}")  # fmt: skip
-            _fail(f"{key} {number}", f"vertex {checked[number - 1]} is outside the grid ({extent})")
+            fail(f"{key} {number}", f"vertex {checked[number - 1]} is outside the grid ({extent})")
     return tuple(checked)
 
 
@@ -649,33 +622,23 @@ _OPTIONAL_TOP = ("nonflammable", "run", "spread", "landscape", "ensemble", "barr
 MOISTURE_MODEL_KEY = "model"
 
 
-def _check_keys(where: str, table: Mapping[str, Any], required: tuple[str, ...], optional: tuple[str, ...]) -> None:
-    unknown = [key for key in table if key not in required + optional]
-    if unknown:
-        expected = ", ".join(required + optional)
-        _fail(where, f"unknown key{'s' * (len(unknown) > 1)} {', '.join(map(repr, unknown))} (expected: {expected})")
-    missing = [key for key in required if key not in table]
-    if missing:
-        _fail(where, f"missing key{'s' * (len(missing) > 1)} {', '.join(map(repr, missing))}")
-
-
 def _table(document: Mapping[str, Any], key: str) -> Mapping[str, Any]:
     """The table `key` after checking its keys; an empty one if it is an optional table left out."""
     if key not in document:
         return {}
     table = document[key]
     if not isinstance(table, dict):
-        _fail(key, f"must be a table [{key}], got {_describe(table)}")
-    _check_keys(f"[{key}]", table, *_TABLE_KEYS[key])
+        fail(key, f"must be a table [{key}], got {describe(table)}")
+    check_keys(f"[{key}]", table, *_TABLE_KEYS[key])
     return table
 
 
 def _array_of_tables(document: Mapping[str, Any], key: str) -> list[Mapping[str, Any]]:
     entries = document[key]
     if not isinstance(entries, list) or not all(isinstance(entry, dict) for entry in entries):
-        _fail(key, f"must be an array of tables [[{key}]], got {_describe(entries)}")
+        fail(key, f"must be an array of tables [[{key}]], got {describe(entries)}")
     for number, entry in enumerate(entries, start=1):
-        _check_keys(f"[[{key}]] {number}", entry, *_ARRAY_KEYS[key])
+        check_keys(f"[[{key}]] {number}", entry, *_ARRAY_KEYS[key])
     return entries
 
 
@@ -685,7 +648,7 @@ def _moisture_from(table: Mapping[str, Any], where: str = "[moisture]") -> FuelM
     try:
         return FuelMoisture(**values)
     except FireInputError as error:
-        _fail(f"{where} {error.argument}", _reason(error))
+        fail(f"{where} {error.argument}", reason(error))
 
 
 def _moisture_table(document: Mapping[str, Any]) -> FuelMoisture:
@@ -694,10 +657,10 @@ def _moisture_table(document: Mapping[str, Any]) -> FuelMoisture:
     table = document.get("moisture")
     if isinstance(table, dict) and MOISTURE_MODEL_KEY in table:
         if table[MOISTURE_MODEL_KEY] == DeadMoistureModel.FARSITE_NELSON_2000.value:
-            _fail(f"[moisture] {MOISTURE_MODEL_KEY}",
-                  f"{DeadMoistureModel.FARSITE_NELSON_2000.value!r} conditions the moistures by a RAWS stream's air "
-                  "temperature, humidity and cloud cover: it needs a [farsite] project; use 'none' here")  # fmt: skip
-        _choice(f"[moisture] {MOISTURE_MODEL_KEY}", table[MOISTURE_MODEL_KEY], (DeadMoistureModel.NONE.value,))
+            fail(f"[moisture] {MOISTURE_MODEL_KEY}",
+                 f"{DeadMoistureModel.FARSITE_NELSON_2000.value!r} conditions the moistures by a RAWS stream's air "
+                 "temperature, humidity and cloud cover: it needs a [farsite] project; use 'none' here")  # fmt: skip
+        choice(f"[moisture] {MOISTURE_MODEL_KEY}", table[MOISTURE_MODEL_KEY], (DeadMoistureModel.NONE.value,))
         table = {key: value for key, value in table.items() if key != MOISTURE_MODEL_KEY}
         document = {**document, "moisture": table}
     return _moisture_from(_table(document, "moisture"))
@@ -708,46 +671,35 @@ def _weather_from(number: int, entry: Mapping[str, Any]) -> WeatherEntry:
     if moisture is not None:
         where = f"[[weather]] {number}: moisture"
         if not isinstance(moisture, dict):
-            _fail(where, f"must be a table {{ {', '.join(_MOISTURE_KEYS)} }}, got {_describe(moisture)}")
-        _check_keys(where, moisture, _MOISTURE_KEYS, ())
+            fail(where, f"must be a table {{ {', '.join(_MOISTURE_KEYS)} }}, got {describe(moisture)}")
+        check_keys(where, moisture, _MOISTURE_KEYS, ())
         moisture = _moisture_from(moisture, where)
     return WeatherEntry(entry["time_s"], entry["wind_speed_mps"], entry["wind_from_deg"], moisture)
 
 
 def _option(spread: Mapping[str, Any], key: str, kind: type[enum.Enum], default: enum.Enum) -> enum.Enum:
     """The [spread] option `key` as a member of `kind`, by its value."""
-    return kind(_choice(f"[spread] {key}", spread.get(key, default.value), tuple(member.value for member in kind)))
+    return kind(choice(f"[spread] {key}", spread.get(key, default.value), tuple(member.value for member in kind)))
 
 
-def _choice(where: str, value: object, choices: tuple[str, ...]) -> str:
-    if not isinstance(value, str) or value not in choices:
-        _fail(where, f"must be one of {', '.join(map(repr, choices))}, got {_describe(value)}")
-    return value
-
-
-def _path(where: str, value: object, base_dir: Path) -> Path:
-    if not isinstance(value, str) or not value:
-        _fail(where, f"must be a file path (a string), got {_describe(value)}")
-    return base_dir / Path(value).expanduser()
-
-
-def _landscape_from(document: Mapping[str, Any], base_dir: Path) -> Landscape:
-    """The landscape of a [landscape] table: its files read, relative paths from `base_dir`."""
+def landscape_from_document(document: Mapping[str, Any], base_dir: Path) -> Landscape:
+    """The landscape of a scenario document's [landscape] table (see docs/scenarios.md): its files read,
+    relative paths from `base_dir`; `ScenarioError` for a bad table, `DataFileError` for a bad file."""
     table = document["landscape"]
     if not isinstance(table, dict):
-        _fail("landscape", f"must be a table [landscape], got {_describe(table)}")
+        fail("landscape", f"must be a table [landscape], got {describe(table)}")
     given = [key for key in _UNIFORM_LANDSCAPE if key in document]
     if given:
-        _fail(f"[{given[0]}]", "a scenario with a [landscape] takes its grid, fuel, slope and aspect from the "
-                               f"landscape's rasters; remove [{'], ['.join(given)}]")  # fmt: skip
+        fail(f"[{given[0]}]", "a scenario with a [landscape] takes its grid, fuel, slope and aspect from the "
+                              f"landscape's rasters; remove [{'], ['.join(given)}]")  # fmt: skip
     kind = "lcp" if "lcp" in table else "geotiff"
-    _check_keys("[landscape]", table, *_LANDSCAPE_KEYS[kind])
+    check_keys("[landscape]", table, *_LANDSCAPE_KEYS[kind])
     if kind == "lcp":
-        source = LandscapeSource(lcp=_path("[landscape] lcp", table["lcp"], base_dir))
+        source = LandscapeSource(lcp=file_path("[landscape] lcp", table["lcp"], base_dir))
     else:
-        paths = {key: _path(f"[landscape] {key}", table[key], base_dir)
+        paths = {key: file_path(f"[landscape] {key}", table[key], base_dir)
                  for key in ("fuel", "slope", "aspect", "elevation") if key in table}  # fmt: skip
-        units_name = _choice("[landscape] slope_units", table["slope_units"], tuple(u.value for u in SlopeUnits))
+        units_name = choice("[landscape] slope_units", table["slope_units"], tuple(u.value for u in SlopeUnits))
         source = LandscapeSource(slope_units=SlopeUnits(units_name), **paths)
     try:
         return read_landscape(source)
@@ -755,23 +707,32 @@ def _landscape_from(document: Mapping[str, Any], base_dir: Path) -> Landscape:
         raise DataFileError(f"[landscape]: {error}") from None
 
 
+def barrier_paths_from_document(document: Mapping[str, Any], base_dir: Path) -> list[Path]:
+    """The files of a scenario document's [[barrier]] entries (see docs/scenarios.md), in file order,
+    relative paths from `base_dir`; none without [[barrier]]."""
+    if "barrier" not in document:
+        return []
+    return [file_path(f"[[barrier]] {number}: path", entry["path"], base_dir)
+            for number, entry in enumerate(_array_of_tables(document, "barrier"), start=1)]  # fmt: skip
+
+
 def _ignition_from(number: int, entry: Mapping[str, Any], landscape: Landscape | None) -> Ignition:
     """An [[ignition]] by row and col, or by map x and y in the landscape's CRS."""
     where = f"[[ignition]] {number}"
     by_cell, by_map = {"row", "col"} & entry.keys(), {"x", "y"} & entry.keys()
     if by_cell and by_map or not (by_cell or by_map) or len(by_cell | by_map) != 2:
-        _fail(where, "give either row and col, or x and y (map coordinates in the landscape's CRS)")
+        fail(where, "give either row and col, or x and y (map coordinates in the landscape's CRS)")
     if by_cell:
         return Ignition(row=entry["row"], col=entry["col"], time_s=entry["time_s"])
     if landscape is None or landscape.georef is None:
-        _fail(where, "x and y are map coordinates and need a [landscape] on the map; give row and col instead")
+        fail(where, "x and y are map coordinates and need a [landscape] on the map; give row and col instead")
     x, y = _real(f"{where}: x", entry["x"]), _real(f"{where}: y", entry["y"])
     row, col = landscape.georef.cell_of(x, y)
     if not (0 <= row < landscape.rows and 0 <= col < landscape.cols):
         a, _, c, _, e, f = landscape.georef.transform
         east, south = c + a * landscape.cols, f + e * landscape.rows
-        _fail(where, f"x {x:.10g}, y {y:.10g} is outside the landscape (x from {c:.10g} to {east:.10g}, "
-                     f"y from {south:.10g} to {f:.10g}, in its CRS)")  # fmt: skip
+        fail(where, f"x {x:.10g}, y {y:.10g} is outside the landscape (x from {c:.10g} to {east:.10g}, "
+                    f"y from {south:.10g} to {f:.10g}, in its CRS)")  # fmt: skip
     return Ignition(row=row, col=col, time_s=entry["time_s"])
 
 
@@ -787,33 +748,33 @@ def _ensemble_from(document: Mapping[str, Any], base_dir: Path) -> EnsembleInput
         where = f"[ensemble] {key}"
         entry = table[key]
         if not isinstance(entry, dict):
-            _fail(where, f'must be a table {{ distribution = "normal", spread = ... }}, got {_describe(entry)}')
-        _check_keys(where, entry, ("distribution", "spread"), ())
-        kind = _choice(f"{where} distribution", entry["distribution"], tuple(d.value for d in Distribution))
+            fail(where, f'must be a table {{ distribution = "normal", spread = ... }}, got {describe(entry)}')
+        check_keys(where, entry, ("distribution", "spread"), ())
+        kind = choice(f"{where} distribution", entry["distribution"], tuple(d.value for d in Distribution))
         spreads[key] = InputSpread(Distribution(kind), _real(f"{where} spread", entry["spread"], low=0.0))
     ignition = None
     if "ignition" in table:
         entry = table["ignition"]
         where = "[ensemble.ignition]"
         if not isinstance(entry, dict):
-            _fail(where, f"must be a table [ensemble.ignition], got {_describe(entry)}")
-        _check_keys(where, entry, (), (*_ENSEMBLE_IGNITION_AREAS, "count"))
+            fail(where, f"must be a table [ensemble.ignition], got {describe(entry)}")
+        check_keys(where, entry, (), (*_ENSEMBLE_IGNITION_AREAS, "count"))
         given = [key for key in _ENSEMBLE_IGNITION_AREAS if key in entry]
         if len(given) != 1:
-            _fail(where, f"give exactly one of {', '.join(_ENSEMBLE_IGNITION_AREAS)}, got {len(given)}")
+            fail(where, f"give exactly one of {', '.join(_ENSEMBLE_IGNITION_AREAS)}, got {len(given)}")
         area = IgnitionArea(given[0])
         value = entry[given[0]]
         count = _integer(f"{where} count", entry.get("count", 1), low=1)
         if area is IgnitionArea.RECTANGLE:
             if not isinstance(value, dict):
-                _fail(f"{where} rectangle", f"must be a table {{ {', '.join(_RECTANGLE_KEYS)} }}, got {_describe(value)}")
-            _check_keys(f"{where} rectangle", value, _RECTANGLE_KEYS, ())
+                fail(f"{where} rectangle", f"must be a table {{ {', '.join(_RECTANGLE_KEYS)} }}, got {describe(value)}")
+            check_keys(f"{where} rectangle", value, _RECTANGLE_KEYS, ())
             ignition = RandomIgnition(area, rectangle=tuple(value[k] for k in _RECTANGLE_KEYS), count=count)
         elif area is IgnitionArea.RASTER:
-            ignition = RandomIgnition(area, raster=_path(f"{where} raster", value, base_dir), count=count)
+            ignition = RandomIgnition(area, raster=file_path(f"{where} raster", value, base_dir), count=count)
         else:
             if not isinstance(value, list):
-                _fail(f"{where} {area.value}", f"must be an array of vertex pairs, got {_describe(value)}")
+                fail(f"{where} {area.value}", f"must be an array of vertex pairs, got {describe(value)}")
             ignition = RandomIgnition(area, vertices=tuple(value), count=count)
     return EnsembleInputs(**spreads, ignition=ignition)
 
@@ -826,35 +787,33 @@ def scenario_from_dict(document: Mapping[str, Any], base_dir: str | os.PathLike[
         from firedevs.forest.farsite_project import scenario_from_farsite_document  # it builds on this module
 
         return scenario_from_farsite_document(document, base)
-    _check_keys("scenario", document, _REQUIRED_TOP, _OPTIONAL_TOP)
+    check_keys("scenario", document, _REQUIRED_TOP, _OPTIONAL_TOP)
     # The small tables first: a typo in them is reported before a large landscape is read.
     run = _table(document, "run")
     spread = _table(document, "spread")
     moisture = _moisture_table(document)
     landscape = None
     if "landscape" in document:
-        landscape = _landscape_from(document, base)
+        landscape = landscape_from_document(document, base)
     else:
         missing = [key for key in _UNIFORM_LANDSCAPE if key not in document]
         if missing:
-            _fail("scenario", f"missing key{'s' * (len(missing) > 1)} {', '.join(map(repr, missing))} (or a "
-                              "[landscape] instead of [grid], [fuel] and [terrain])")  # fmt: skip
+            fail("scenario", f"missing key{'s' * (len(missing) > 1)} {', '.join(map(repr, missing))} (or a "
+                             "[landscape] instead of [grid], [fuel] and [terrain])")  # fmt: skip
     cells = _table(document, "nonflammable").get("cells", [])
     if not isinstance(cells, list):
-        _fail("[nonflammable] cells", f"must be an array of [row, col] pairs, got {_describe(cells)}")
+        fail("[nonflammable] cells", f"must be an array of [row, col] pairs, got {describe(cells)}")
     report_times = run.get("report_times_s", [])
     if not isinstance(report_times, list):
-        _fail("[run] report_times_s", f"must be an array of times in seconds, got {_describe(report_times)}")
+        fail("[run] report_times_s", f"must be an array of times in seconds, got {describe(report_times)}")
     weather = [_weather_from(number, entry)
                for number, entry in enumerate(_array_of_tables(document, "weather"), start=1)]  # fmt: skip
     if "barrier" in document:
         from firedevs.forest.farsite_project import barrier_cells  # it builds on this module
 
         if landscape is None or landscape.georef is None:
-            _fail("[[barrier]]", "barriers are vector files in map coordinates and need a [landscape] on the map")
-        paths = [_path(f"[[barrier]] {number}: path", entry["path"], base)
-                 for number, entry in enumerate(_array_of_tables(document, "barrier"), start=1)]  # fmt: skip
-        cells = [*cells, *barrier_cells(paths, landscape)]
+            fail("[[barrier]]", "barriers are vector files in map coordinates and need a [landscape] on the map")
+        cells = [*cells, *barrier_cells(barrier_paths_from_document(document, base), landscape)]
     uniform = {}
     if landscape is None:
         uniform = {"grid": Grid(**_table(document, "grid")), "fuel_model": _table(document, "fuel")["model"],
@@ -929,8 +888,8 @@ def _toml_string(value: str) -> str:
 def _landscape_lines(landscape: Landscape, relative_to: Path | None) -> list[str]:
     source = landscape.source
     if source is None:
-        _fail("[landscape]", "this landscape was built in memory, not read from files, so a scenario file cannot "
-                             "name it; write its layers as GeoTIFFs and read them with firedevs.gis")  # fmt: skip
+        fail("[landscape]", "this landscape was built in memory, not read from files, so a scenario file cannot "
+                            "name it; write its layers as GeoTIFFs and read them with firedevs.gis")  # fmt: skip
 
     def named(path: Path) -> str:
         if relative_to is not None and path.is_relative_to(Path(relative_to).absolute()):
