@@ -5,7 +5,6 @@ what is warned about, per-entry moistures in the rates, the TOML form, and bad i
 from __future__ import annotations
 
 import io
-import math
 import re
 from pathlib import Path
 
@@ -22,7 +21,7 @@ from firedevs.cli import main
 from firedevs.cli._progress import ProgressBar
 from firedevs.errors import DataFileError, ScenarioError
 from firedevs.fire import DeadMoistureModel, FuelMoisture, surface_fire
-from firedevs.forest.farsite_project import farsite_scenario, lcp_latitude_deg, load_scenario_with_warnings
+from firedevs.forest.farsite_project import farsite_scenario, load_scenario_with_warnings
 from firedevs.forest.rates import landscape_rates
 from firedevs.forest.run import simulate
 from firedevs.forest.scenario import Form, load_scenario, scenario_to_toml
@@ -110,7 +109,6 @@ def test_nelson_moistures_at_each_interval_middle(tmp_path: Path) -> None:
     assert moistures[0].live_herb == 0.70 and moistures[0].live_woody == 1.00
     assert all(0.02 <= m.dead_1h < 0.10 for m in moistures)
     assert not any("conditioning" in w for w in built.warnings)  # it is modelled now
-    assert lcp_latitude_deg(files["lcp"]) == 45.0
 
 
 def test_the_rates_burn_each_entry_s_own_moisture(tmp_path: Path) -> None:
@@ -247,15 +245,10 @@ def test_an_ignition_in_another_crs_is_reprojected(tmp_path: Path) -> None:
     assert [(i.row, i.col) for i in scenario.ignitions] == [(10, 5)]
 
 
-def test_a_bad_lcp_latitude_and_missing_landscape_are_refused(tmp_path: Path) -> None:
+def test_a_missing_landscape_is_refused(tmp_path: Path) -> None:
     files = _project(tmp_path)
     with pytest.raises(DataFileError, match="needs its landscape"):
         farsite_scenario(files["input"], ignition=files["ignition"])
-    short = tmp_path / "short.lcp"
-    short.write_bytes(b"\x15\x00")
-    with pytest.raises(DataFileError, match="too short"):
-        lcp_latitude_deg(short)
-    assert math.isfinite(lcp_latitude_deg(files["lcp"]))
 
 
 def test_barriers_and_the_moisture_model_key_in_an_ordinary_scenario(tmp_path: Path) -> None:

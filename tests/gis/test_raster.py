@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import struct
 from pathlib import Path
 
 import numpy as np
@@ -14,7 +15,7 @@ from rasterio.transform import Affine
 
 from firedevs.errors import DataFileError
 from firedevs.gis import NO_FUEL, GeoReference, LandscapeSource, SlopeUnits, read_geotiff_landscape, read_lcp
-from firedevs.gis import read_landscape, write_raster
+from firedevs.gis import lcp_latitude_deg, read_landscape, write_raster
 
 from .rasters import CELL_M, CRS_UTM13, ORIGIN_X, ORIGIN_Y, TRANSFORM, flatland_lcp, landfire, write_layers, write_tif
 
@@ -233,6 +234,8 @@ def test_flatland_lcp() -> None:
     assert landscape.georef.crs_wkt is not None and "Albers" in landscape.georef.crs_wkt
     assert landscape.source == LandscapeSource(lcp=path)
     assert read_landscape(landscape.source).rows == 100
+    with rasterio.open(path) as dataset:  # GDAL's own reading of the header (docs/farsite.md: latitude 45)
+        assert lcp_latitude_deg(path) == float(dataset.tags()["LATITUDE"]) == 45.0
 
 
 def test_truncated_lcp(tmp_path: Path) -> None:
@@ -400,6 +403,39 @@ def test_geographic_crs_is_refused(tmp_path: Path) -> None:
 def test_no_crs_means_metres(tmp_path: Path) -> None:
     landscape = read(write_layers(tmp_path, FUEL, crs=None))
     assert landscape.cell_size_m == CELL_M and landscape.georef.crs_wkt is None
+
+
+def _with_latitude(path: Path, latitude: int) -> Path:
+    """The LCP file with its header's latitude (bytes 8-11, int32 little-endian) set to `latitude`: GDAL's
+    LCP driver writes a negative latitude one degree too far north (GDAL 3.10: -33 as -32) and refuses none."""
+    header = bytearray(path.read_bytes())
+    struct.pack_into("<i", header, 8, latitude)
+    path.write_bytes(bytes(header))
+    return path
+
+
+@pytest.mark.parametrize("latitude", [45, 0, -33])
+def test_lcp_latitude_from_its_header(tmp_path: Path, latitude: int) -> None:
+    """The header's latitude, read from its bytes, is the one GDAL's LCP driver reads (its LATITUDE tag):
+    another reader of the same header.  Catches the wrong offset (bytes 0 and 4 hold the crown and ground
+    fuels flags, 20 or 21 here) and the wrong byte order (-33 big-endian is no latitude)."""
+    path = _with_latitude(_write_lcp(tmp_path / "latitude.lcp", _lcp_bands()), latitude)
+    with rasterio.open(path) as dataset:
+        assert dataset.tags()["LATITUDE"] == str(latitude)
+    assert lcp_latitude_deg(path) == float(latitude)
+
+
+def test_an_lcp_header_without_a_latitude_is_refused(tmp_path: Path) -> None:
+    missing = tmp_path / "missing.lcp"
+    with pytest.raises(DataFileError, match=f"LCP file '{missing}': cannot read its header: No such file"):
+        lcp_latitude_deg(missing)
+    short = tmp_path / "short.lcp"
+    short.write_bytes(b"\x15\x00")
+    with pytest.raises(DataFileError, match=f"LCP file '{short}': too short for an LCP header"):
+        lcp_latitude_deg(short)
+    north = _with_latitude(_write_lcp(tmp_path / "north.lcp", _lcp_bands()), 91)
+    with pytest.raises(DataFileError, match=r"header latitude 91 is not in \[-90, 90\] degrees"):
+        lcp_latitude_deg(north)
 
 
 def test_lcp_in_feet_without_a_crs(tmp_path: Path) -> None:

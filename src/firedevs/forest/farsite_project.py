@@ -27,7 +27,6 @@ from __future__ import annotations
 import math
 import os
 import re
-import struct
 from collections import Counter
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -50,7 +49,15 @@ from firedevs.forest.scenario import (
     load_scenario,
     read_scenario_document,
 )
-from firedevs.gis import Landscape, PolygonCells, barrier_mask, ignition_cells, read_farsite_input, read_lcp
+from firedevs.gis import (
+    Landscape,
+    PolygonCells,
+    barrier_mask,
+    ignition_cells,
+    lcp_latitude_deg,
+    read_farsite_input,
+    read_lcp,
+)
 from firedevs.gis.farsite import FarsiteFeature, FarsiteProject
 
 #: The conditioning's step for the 10-h stick (FARSITE's ``MoistCalcInterval``: 60 min), s: the longest
@@ -58,9 +65,6 @@ from firedevs.gis.farsite import FarsiteFeature, FarsiteProject
 CONDITIONING_STEP_S = 3600.0
 #: Report times of a FARSITE project: hourly.
 REPORT_INTERVAL_S = 3600.0
-#: Byte offset of the latitude (int32, degrees) in an LCP file's header (FARSITE's ``headdata``: crown
-#: fuels flag, ground fuels flag, then the latitude).
-_LCP_LATITUDE_OFFSET = 8
 
 #: Relief (m) above which one conditioning site is warned about: FARSITE's elevation classes are 200 m.
 _ONE_SITE_RELIEF_M = 200.0
@@ -79,22 +83,6 @@ class FarsiteRun:
     project: FarsiteProject
     dead_moisture: DeadMoistureModel
     warnings: tuple[str, ...]
-
-
-def lcp_latitude_deg(path: str | Path) -> float:
-    """The latitude (degrees north) an LCP file's header gives; `DataFileError` when it cannot be read."""
-    path = Path(path)
-    try:
-        with path.open("rb") as file:
-            header = file.read(_LCP_LATITUDE_OFFSET + 4)
-    except OSError as error:
-        raise DataFileError(f"LCP file {str(path)!r}: cannot read its header: {error.strerror}") from None
-    if len(header) < _LCP_LATITUDE_OFFSET + 4:
-        raise DataFileError(f"LCP file {str(path)!r}: too short for an LCP header")
-    (latitude,) = struct.unpack_from("<i", header, _LCP_LATITUDE_OFFSET)
-    if not -90 <= latitude <= 90:
-        raise DataFileError(f"LCP file {str(path)!r}: header latitude {latitude} is not in [-90, 90] degrees")
-    return float(latitude)
 
 
 def _on_map(landscape: Landscape, what: str) -> None:

@@ -6,7 +6,14 @@ The only package of firedevs that imports rasterio (and the vector stack: pyogri
 
 from firedevs.gis._ascii import ASCII_NODATA, AsciiGrid, read_ascii_grid, write_ascii_grid
 from firedevs.gis._landscape import NO_FUEL, NONBURNABLE_CODES, GeoReference, Landscape, LandscapeSource, SlopeUnits
-from firedevs.gis._raster import read_geotiff_landscape, read_landscape, read_lcp, read_raster, write_raster
+from firedevs.gis._raster import (
+    lcp_latitude_deg,
+    read_geotiff_landscape,
+    read_landscape,
+    read_lcp,
+    read_raster,
+    write_raster,
+)
 from firedevs.gis.farsite import (
     FarsiteFeature,
     FarsiteProject,
@@ -42,6 +49,7 @@ __all__ = [
     "WeatherStream",
     "barrier_mask",
     "ignition_cells",
+    "lcp_latitude_deg",
     "move_path_cells",
     "read_farsite_input",
     "read_geotiff_landscape",

@@ -1,4 +1,5 @@
-"""Landscapes read from GeoTIFF layers and FARSITE/FlamMap LCP files, and rasters written as GeoTIFF.
+"""Landscapes read from GeoTIFF layers and FARSITE/FlamMap LCP files (and an LCP header's latitude), and
+rasters written as GeoTIFF.
 
 The one module of firedevs that imports rasterio.  Every layer is read in its own dtype (an int16 layer
 stays int16) and checked: single band, north-up, square cells, the same grid and CRS as the fuel layer,
@@ -11,6 +12,7 @@ from __future__ import annotations
 
 import math
 import os
+import struct
 import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -45,6 +47,9 @@ _LCP_ASPECT_GRASS_DEGREES = "1"  # counterclockwise from east
 _LCP_ASPECT_AZIMUTH = "2"  # clockwise from north
 # The header's unit of the grid's coordinates, used when no .prj gives a CRS.
 _LCP_LINEAR_UNITS = {"Meters": 1.0, "Feet": units.M_PER_FT}
+# Byte offset of the latitude (int32 little-endian, degrees) in an LCP file's header (FARSITE's ``headdata``:
+# crown fuels flag, ground fuels flag, then the latitude).
+_LCP_LATITUDE_OFFSET = 8
 _KNOWN_FUEL_CODES = np.array(sorted(FUEL_MODELS), dtype=np.int64)
 
 
@@ -296,6 +301,24 @@ def read_lcp(path: str | os.PathLike[str]) -> Landscape:
         elevation = _Layer(elevation.name, elevation.path, metres, elevation.nodata, elevation.transform, elevation.crs)
     metres_per_unit = _LCP_LINEAR_UNITS.get(linear_unit, 1.0)
     return _landscape(layers["Fuel models"], layers["Slope"], aspect, elevation, slope_units, source, metres_per_unit)
+
+
+def lcp_latitude_deg(path: str | os.PathLike[str]) -> float:
+    """The latitude (degrees north) an LCP file's header gives; `DataFileError` when it cannot be read.
+
+    Not part of the `Landscape` `read_lcp` returns: only dead fuel moisture conditioning needs it."""
+    path = Path(path)
+    try:
+        with path.open("rb") as file:
+            header = file.read(_LCP_LATITUDE_OFFSET + 4)
+    except OSError as error:
+        raise DataFileError(f"LCP file {str(path)!r}: cannot read its header: {error.strerror}") from None
+    if len(header) < _LCP_LATITUDE_OFFSET + 4:
+        raise DataFileError(f"LCP file {str(path)!r}: too short for an LCP header")
+    (latitude,) = struct.unpack_from("<i", header, _LCP_LATITUDE_OFFSET)
+    if not -90 <= latitude <= 90:
+        raise DataFileError(f"LCP file {str(path)!r}: header latitude {latitude} is not in [-90, 90] degrees")
+    return float(latitude)
 
 
 def _lcp_unit(where: str, tags: Mapping[str, str], key: str, known: Mapping[str, SlopeUnits]) -> SlopeUnits:
