@@ -355,7 +355,7 @@ def _or_dash(value: Any) -> Any:
 
 def format_results(measured: dict[str, Any], command: str) -> str:
     summary = summarise(measured)
-    header = ["form", "times", "grid", "cells", "model B/cell", "state B/cell", "+queues", "RSS B/cell",
+    header = ["form", "times", "grid", "cells", "model B/cell", "slot B/cell", "+front", "RSS B/cell",
               "build s", "simulate s", "ignitions/s"]  # fmt: skip
     rows = []
     for (form, precision, size), s in sorted(summary.items(), key=lambda item: (item[0][0] != "atomic", item[0][1], item[0][2])):
@@ -369,8 +369,8 @@ def format_results(measured: dict[str, Any], command: str) -> str:
         f"$ {command}",
         "",
         "model B/cell: measure_model_bytes / cells (tracemalloc peak, building to end of simulation, less the "
-        "baseline, numba compilation apart); state B/cell: the atomic state's arrival + phase arrays; +queues: "
-        "with the front's queues (CellSpaceState.model_nbytes); RSS B/cell: peak RSS growth of the timing "
+        "baseline, numba compilation apart); slot B/cell: the atomic state's one slot per cell; +front: with "
+        "its front (CellSpaceState.model_nbytes); RSS B/cell: peak RSS growth of the timing "
         "process / cells ('-': the run never raised the peak); simulate s, ignitions/s (ignited cells / "
         f"simulate s): median of {measured['repeat']} untraced processes.",
         format_table(header, rows),
