@@ -15,6 +15,7 @@ from firedevs.devs._model import (
     claim,
     iter_atomics,
     iter_models,
+    step_toward,
     time_until,
 )
 from firedevs.devs._ports import Direction, InPort, OutPort, Port
@@ -61,6 +62,7 @@ __all__ = [
     "close",
     "iter_atomics",
     "iter_models",
+    "step_toward",
     "time_until",
     "to_dot",
     "to_json_value",

@@ -47,6 +47,30 @@ def time_until(now: float, target: float) -> float:
     return sigma
 
 
+def step_toward(now: float, target: float) -> float:
+    """A time advance from ``now`` toward the absolute time ``target``: ``time_until``'s when
+    ``now + ta`` lands on ``target``, else one to the float just before ``target``, from which
+    ``time_until`` lands on it.
+
+    No float time advance reaches some targets from some times: when ``target - now`` is in
+    ``target``'s binade and ``now`` has a bit half a unit in the last place (ulp) of ``target``, every
+    sum is a rounding tie and lands on an even last bit only (from 37.58365992214872,
+    119.90356542308415 is missed and ...416 met). A model whose events must happen at their exact
+    times takes a silent internal transition at ``now + step_toward(now, target)`` when that is not
+    ``target`` (its output empty, its state unchanged but for its clock), one ulp before it, then
+    lands on ``target``: the float before an odd last bit is even, and one ulp is an exact difference.
+    """
+    sigma = time_until(now, target)
+    if sigma == INFINITY or now + sigma == target:
+        return sigma
+    before = math.nextafter(target, -INFINITY)
+    if now < before:
+        step = time_until(now, before)
+        if now + step == before and before + time_until(before, target) == target:
+            return step
+    return sigma  # not met in two steps either (a negative now far below target): one ulp late
+
+
 #: What ``delta_ext`` and ``delta_conf`` receive: each input port with its bag of values (a list
 #: or tuple; the bags and the mapping itself may be shared with other receivers: read them, do not
 #: change them).

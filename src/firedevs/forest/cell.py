@@ -35,7 +35,7 @@ from typing import Any
 
 import numpy as np
 
-from firedevs.devs import INFINITY, Atomic, Coupled, InPort, Inputs, OutPort, Outputs, Port, time_until
+from firedevs.devs import INFINITY, Atomic, Coupled, InPort, Inputs, OutPort, Outputs, Port, step_toward
 from firedevs.fire import COMPASS, NEIGHBOUR_OFFSETS, Neighbourhood, move_name, neighbour_offsets, opposite_directions
 from firedevs.forest.components import GISInterface, Igniter, IgnitionOrder, RothermelModel, SpreadRequest
 from firedevs.forest.rates import LandscapeRates, landscape_rates
@@ -179,11 +179,22 @@ class ForestCell(Atomic):
             return 0.0
         if s.step is Step.WAIT:
             return INFINITY
-        return time_until(s.clock, s.t_ref + s.next_key)
+        # A message time no float time advance from the clock reaches is reached in two steps, the
+        # first silent (``step_toward``): landed one unit in the last place late, the message would
+        # not have left by a report or an ``until_s`` at its time, and its receiver would take the
+        # message's time for the simulator's, scheduling its own from the wrong clock.
+        return step_toward(s.clock, s.t_ref + s.next_key)
+
+    @staticmethod
+    def _silent(s: Burning, sigma: float) -> bool:
+        """Whether the internal transition ``sigma`` after the clock is a step toward the next message."""
+        return s.clock + sigma < s.t_ref + s.next_key
 
     def output(self, s: Any) -> Outputs:
         if s.step is Step.REQUEST:
             return {ForestCell.out_par: (SpreadRequest(self.index, self.site, s.weather),)}
+        if self._silent(s, self.ta(s)):
+            return {}
         out = {}
         ports = self.context.out_ports
         for i in self._due(s):
@@ -193,6 +204,10 @@ class ForestCell(Atomic):
     def delta_int(self, s: Any) -> Any:
         if s.step is Step.REQUEST:
             s.step = Step.WAIT
+            return s
+        sigma = self.ta(s)
+        if self._silent(s, sigma):
+            s.clock += sigma  # the simulator's very sum
             return s
         for i in self._due(s):
             s.pending &= ~(1 << i)

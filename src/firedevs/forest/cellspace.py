@@ -19,7 +19,7 @@ import math
 
 import numpy as np
 
-from firedevs.devs import Atomic, Coupled, InPort, Inputs, time_until
+from firedevs.devs import Atomic, Coupled, InPort, Inputs, step_toward
 from firedevs.errors import InvalidInputError
 from firedevs.forest import _front, rates
 from firedevs.forest.components import GISInterface, Igniter, IgnitionOrder, RatesTable, RothermelModel
@@ -244,16 +244,29 @@ class ForestCellSpaceAtomic(Atomic):
         super().__init__(name, CellSpaceState(scenario, landscape_rates, precision))
         self.cols = scenario.grid.cols
 
+    # ``s.clock`` is the simulator's time of the model's last transition, which it adds ``ta`` to; the
+    # front's events keep their exact times. ``step_toward`` lands the next one on its time even when
+    # no float time advance from the clock reaches it (then a silent transition comes first): landed
+    # one unit in the last place late, an event due at T would not have run by a report or an
+    # ``until_s`` at T, while the map counts its message at T as sent (the coupled cells land theirs).
     def ta(self, s: CellSpaceState) -> float:
-        return time_until(s.clock, s.next_event_s)
+        return step_toward(s.clock, s.next_event_s)
 
     def delta_int(self, s: CellSpaceState) -> CellSpaceState:
+        t = s.clock + self.ta(s)  # the simulator's very sum
+        if t < s.next_event_s:
+            s.clock = t  # the silent step toward the next event
+            return s
         _, last = s.run(-math.inf, at_least_one=True)
         s.clock = last
         return s
 
     def internal_run(self, s: CellSpaceState, t: float, t_limit: float) -> tuple[CellSpaceState, float, int]:
-        """Every internal event before ``t_limit``, starting with the one due at ``t``."""
+        """Every internal event before ``t_limit``, starting with the one due at ``t`` (or the silent
+        step toward the next event, if that is what is due at ``t``)."""
+        if t < s.next_event_s:
+            s.clock = t
+            return s, t, 1
         events, last = s.run(t_limit, at_least_one=True)
         # The simulator's clock and the cells' own event times may differ in the last bit:
         # report a time inside [t, t_limit) so that its bookkeeping stays consistent.
@@ -262,7 +275,8 @@ class ForestCellSpaceAtomic(Atomic):
         return s, last, events
 
     def delta_ext(self, s: CellSpaceState, e: float, x: Inputs) -> CellSpaceState:
-        # Both inputs carry the exact time they were sent; clock + e may be off in the last bit.
+        # Both inputs come at the exact time they carry (the igniter and the GIS land on their times,
+        # ``components._Schedule``), which the front uses; clock + e may be off in the last bit.
         s.clock += e
         for table in x.get(ForestCellSpaceAtomic.in_param, ()):
             s.change_weather(table.time_s, table.weather_index)

@@ -6,7 +6,7 @@ from __future__ import annotations
 import dataclasses
 from typing import Any
 
-from firedevs.devs import INFINITY, Atomic, InPort, Inputs, OutPort, Outputs, time_until
+from firedevs.devs import INFINITY, Atomic, InPort, Inputs, OutPort, Outputs, step_toward
 from firedevs.forest.rates import LandscapeRates
 from firedevs.forest.scenario import Scenario
 from firedevs.forest.spread import SiteClass, SpreadAnswer, WeatherChange
@@ -44,21 +44,30 @@ class RatesTable:
 class _Schedule(Atomic):
     """Sends each of its items (each with a ``time_s``) at that time, then passivates.
 
-    It keeps the absolute time of its last event and uses ``time_until``, so that its events
-    happen at exactly the scenario's times, not at sums of differences of them."""
+    It keeps the absolute time of its last transition and steps with ``step_toward``, so that its
+    events happen at exactly the scenario's times, not at sums of differences of them: a time no
+    float time advance reaches from the last one (``time_until`` would land a unit in the last place
+    late, and every receiver would take the item's time for the simulator's, scheduling its own
+    events from the wrong clock) is reached in two transitions, the first silent."""
 
     __slots__ = ("items",)
 
     def __init__(self, name: str, items: tuple[Any, ...]) -> None:
         self.items = items
-        super().__init__(name, (0, 0.0))  # state: (index of the next item, time of the last event)
+        super().__init__(name, (0, 0.0))  # state: (index of the next item, time of the last transition)
 
     def ta(self, s: tuple[int, float]) -> float:
         index, now = s
-        return time_until(now, self.items[index].time_s) if index < len(self.items) else INFINITY
+        return step_toward(now, self.items[index].time_s) if index < len(self.items) else INFINITY
+
+    def due(self, s: tuple[int, float]) -> bool:
+        """Whether the transition at hand sends the next item (not a silent step toward it)."""
+        index, now = s
+        return now + self.ta(s) == self.items[index].time_s
 
     def delta_int(self, s: tuple[int, float]) -> tuple[int, float]:
-        return (s[0] + 1, self.items[s[0]].time_s)
+        # now + ta is the simulator's very sum: the time of this transition.
+        return (s[0] + 1 if self.due(s) else s[0], s[1] + self.ta(s))
 
 
 class Igniter(_Schedule):
@@ -75,7 +84,7 @@ class Igniter(_Schedule):
         super().__init__(name, tuple(IgnitionOrder(t, frozenset(cells)) for t, cells in sorted(by_time.items())))
 
     def output(self, s: tuple[int, float]) -> Outputs:
-        return {Igniter.ignite: (self.items[s[0]],)}
+        return {Igniter.ignite: (self.items[s[0]],)} if self.due(s) else {}
 
 
 class GISInterface(_Schedule):
@@ -89,7 +98,7 @@ class GISInterface(_Schedule):
         super().__init__(name, tuple(WeatherChange(k, entry) for k, entry in enumerate(scenario.weather)))
 
     def output(self, s: tuple[int, float]) -> Outputs:
-        return {GISInterface.weather: (self.items[s[0]],)}
+        return {GISInterface.weather: (self.items[s[0]],)} if self.due(s) else {}
 
 
 class RothermelModel(Atomic):
