@@ -185,15 +185,16 @@ class ForestCell(Atomic):
         # message's time for the simulator's, scheduling its own from the wrong clock.
         return step_toward(s.clock, s.t_ref + s.next_key)
 
-    @staticmethod
-    def _silent(s: Burning, sigma: float) -> bool:
-        """Whether the internal transition ``sigma`` after the clock is a step toward the next message."""
-        return s.clock + sigma < s.t_ref + s.next_key
+    def _silent(self, s: Burning) -> bool:
+        """Whether the internal transition due is a step toward the next message (not its sending)."""
+        target = s.t_ref + s.next_key
+        # From a clock at or past half the target, the difference is exact (Sterbenz): ta lands.
+        return 2.0 * s.clock < target and s.clock + self.ta(s) < target
 
     def output(self, s: Any) -> Outputs:
         if s.step is Step.REQUEST:
             return {ForestCell.out_par: (SpreadRequest(self.index, self.site, s.weather),)}
-        if self._silent(s, self.ta(s)):
+        if self._silent(s):
             return {}
         out = {}
         ports = self.context.out_ports
@@ -205,9 +206,8 @@ class ForestCell(Atomic):
         if s.step is Step.REQUEST:
             s.step = Step.WAIT
             return s
-        sigma = self.ta(s)
-        if self._silent(s, sigma):
-            s.clock += sigma  # the simulator's very sum
+        if self._silent(s):
+            s.clock += self.ta(s)  # the simulator's very sum
             return s
         for i in self._due(s):
             s.pending &= ~(1 << i)
