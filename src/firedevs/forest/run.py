@@ -181,14 +181,18 @@ def _run(scenario: Scenario, form: Form, precision: TimePrecision, progress: Pro
     return result
 
 
-_warmed_up: set[Neighbourhood] = set()
+_warmed_up: set[tuple[Neighbourhood, TimePrecision]] = set()
 
 
-def warm_up(neighbourhood: Neighbourhood = Neighbourhood.MOORE_8) -> None:
+def warm_up(
+    neighbourhood: Neighbourhood = Neighbourhood.MOORE_8, precisions: tuple[TimePrecision, ...] = tuple(TimePrecision)
+) -> None:
     """Compile the atomic form's inner loop for ``neighbourhood`` once (numba caches it on disk), outside
-    any measurement: for both precisions, and for each kind of class index a landscape may give (one
-    class as a broadcast view; a uint16 or a uint32 index per cell)."""
-    if neighbourhood in _warmed_up:
+    any measurement: for each of ``precisions``, and for each kind of class index a landscape may give
+    (one class as a broadcast view; a uint16 or a uint32 index per cell). A run compiles only its own
+    precision: on a fresh clone each one costs about half a minute."""
+    precisions = tuple(p for p in precisions if (neighbourhood, p) not in _warmed_up)
+    if not precisions:
         return
     tiny = Scenario(
         name="warm-up",
@@ -202,7 +206,7 @@ def warm_up(neighbourhood: Neighbourhood = Neighbourhood.MOORE_8) -> None:
         neighbourhood=neighbourhood,
     )
     patchy = dataclasses.replace(tiny, nonflammable=((0, 0),))  # a class index per cell
-    for precision in TimePrecision:
+    for precision in precisions:
         for scenario, index_dtype in ((tiny, None), (patchy, None), (patchy, np.uint32)):
             top, reader = build_model(scenario, Form.ATOMIC, precision)
             state = reader.state  # type: ignore[union-attr]
@@ -214,14 +218,14 @@ def warm_up(neighbourhood: Neighbourhood = Neighbourhood.MOORE_8) -> None:
             reader.phases(0.5)
             simulator.run()
             reader.end_time(math.inf)
-    _warmed_up.add(neighbourhood)
+        _warmed_up.add((neighbourhood, precision))
 
 
 def measure_model_bytes(scenario: Scenario, form: Form, precision: TimePrecision = TimePrecision.FLOAT64) -> int:
     """The model's own memory (bytes): the peak traced by tracemalloc while the model is built and
     simulated to its end, less what was traced before. One-off compilation is done beforehand;
     report-time maps and the result's arrays, which are the caller's, are not made."""
-    warm_up(scenario.neighbourhood)
+    warm_up(scenario.neighbourhood, (precision,))
     until = INFINITY if scenario.until_s is None else scenario.until_s
     tracemalloc.start()
     try:
@@ -248,7 +252,7 @@ def simulate(
     with the simulated time and the cells burned between slices of `PROGRESS_SLICE_STEPS` steps, when
     its ``due()`` says it would draw."""
     if form is Form.ATOMIC:
-        warm_up(scenario.neighbourhood)
+        warm_up(scenario.neighbourhood, (precision,))
     model_bytes = measure_model_bytes(scenario, form, precision) if measure_memory else None
     result = _run(scenario, form, precision, progress)
     if model_bytes is None:
