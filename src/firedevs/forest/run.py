@@ -153,6 +153,9 @@ def _run(scenario: Scenario, form: Form, precision: TimePrecision, progress: Pro
     top, reader = build_model(scenario, form, precision)
     simulator = Simulator(top)
     built = time.perf_counter()
+    if isinstance(reader, _AtomicReader):  # numba's one-off compilation for this model, timed apart
+        warm_up(scenario.neighbourhood, (precision,), (index_kind(reader.state.classes),))
+    compiled = time.perf_counter()
     until = INFINITY if scenario.until_s is None else scenario.until_s
     snapshots: dict[float, np.ndarray] = {}
     shape = (scenario.grid.rows, scenario.grid.cols)
@@ -172,8 +175,8 @@ def _run(scenario: Scenario, form: Form, precision: TimePrecision, progress: Pro
         snapshots=snapshots,
         end_time_s=float(reader.end_time(until)),
         ignited_cells=int(np.count_nonzero(~np.isnan(arrival))),
-        wall_s=finished - started,
-        simulate_s=finished - built,
+        wall_s=finished - started - (compiled - built),
+        simulate_s=finished - compiled,
         build_s=built - started,
         peak_rss_mib=resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0,
         model_bytes=None,
@@ -181,18 +184,27 @@ def _run(scenario: Scenario, form: Form, precision: TimePrecision, progress: Pro
     return result
 
 
-_warmed_up: set[tuple[Neighbourhood, TimePrecision]] = set()
+#: The kinds of class index a landscape may give (``rates.py``): (dtype, a broadcast view of one class).
+IndexKind = tuple[str, bool]
+INDEX_KINDS: tuple[IndexKind, ...] = (("uint16", True), ("uint16", False), ("uint32", False))
+_warmed_up: set[tuple[Neighbourhood, TimePrecision, IndexKind]] = set()
+
+
+def index_kind(classes: np.ndarray) -> IndexKind:
+    """The kind of a class index, as numba specialises the front on it."""
+    return classes.dtype.name, classes.strides == (0,)
 
 
 def warm_up(
-    neighbourhood: Neighbourhood = Neighbourhood.MOORE_8, precisions: tuple[TimePrecision, ...] = tuple(TimePrecision)
+    neighbourhood: Neighbourhood = Neighbourhood.MOORE_8,
+    precisions: tuple[TimePrecision, ...] = tuple(TimePrecision),
+    kinds: tuple[IndexKind, ...] = INDEX_KINDS,
 ) -> None:
     """Compile the atomic form's inner loop for ``neighbourhood`` once (numba caches it on disk), outside
-    any measurement: for each of ``precisions``, and for each kind of class index a landscape may give
-    (one class as a broadcast view; a uint16 or a uint32 index per cell). A run compiles only its own
-    precision: on a fresh clone each one costs about half a minute."""
-    precisions = tuple(p for p in precisions if (neighbourhood, p) not in _warmed_up)
-    if not precisions:
+    any measurement: for each of ``precisions`` and each of ``kinds`` of class index. On a fresh clone
+    each pair costs about 8 s, so a run compiles only its own (``_run``)."""
+    todo = [(p, kind) for p in precisions for kind in kinds if (neighbourhood, p, kind) not in _warmed_up]
+    if not todo:
         return
     tiny = Scenario(
         name="warm-up",
@@ -206,19 +218,19 @@ def warm_up(
         neighbourhood=neighbourhood,
     )
     patchy = dataclasses.replace(tiny, nonflammable=((0, 0),))  # a class index per cell
-    for precision in precisions:
-        for scenario, index_dtype in ((tiny, None), (patchy, None), (patchy, np.uint32)):
-            top, reader = build_model(scenario, Form.ATOMIC, precision)
-            state = reader.state  # type: ignore[union-attr]
-            if index_dtype is not None:
-                # More than 65,535 classes give a uint32 index; the nonflammable cell is never read.
-                state.classes = state.classes.astype(index_dtype)
-            simulator = Simulator(top)
-            simulator.run(until=0.5)
-            reader.phases(0.5)
-            simulator.run()
-            reader.end_time(math.inf)
-        _warmed_up.add((neighbourhood, precision))
+    for precision, (dtype, broadcast) in todo:
+        top, reader = build_model(tiny if broadcast else patchy, Form.ATOMIC, precision)
+        state = reader.state  # type: ignore[union-attr]
+        classes = state.classes
+        # The nonflammable cell's class is never read, so any dtype holds the tiny landscape's classes.
+        state.classes = (np.broadcast_to(classes[:1].astype(dtype), classes.shape) if broadcast
+                         else classes.astype(dtype))  # fmt: skip
+        simulator = Simulator(top)
+        simulator.run(until=0.5)
+        reader.phases(0.5)
+        simulator.run()
+        reader.end_time(math.inf)
+        _warmed_up.add((neighbourhood, precision, (dtype, broadcast)))
 
 
 def measure_model_bytes(scenario: Scenario, form: Form, precision: TimePrecision = TimePrecision.FLOAT64) -> int:
@@ -251,8 +263,6 @@ def simulate(
     tracemalloc to measure its memory; times come from a separate, untraced run.  ``progress`` is called
     with the simulated time and the cells burned between slices of `PROGRESS_SLICE_STEPS` steps, when
     its ``due()`` says it would draw."""
-    if form is Form.ATOMIC:
-        warm_up(scenario.neighbourhood, (precision,))
     model_bytes = measure_model_bytes(scenario, form, precision) if measure_memory else None
     result = _run(scenario, form, precision, progress)
     if model_bytes is None:
