@@ -131,7 +131,7 @@ def worker(case: str, side: int) -> dict[str, Any]:
     simulate_cpu_s = time.process_time() - cpu_started
     state = reader.state  # type: ignore[union-attr]
     cells = side * side
-    ignited = int(state.counters[1])
+    ignited = state.ignited_count
     if ignited != cells:
         raise BenchmarkError(f"{case} {side}x{side}: {ignited} of {cells} cells ignited")
     rates = state.landscape_rates
