@@ -11,15 +11,14 @@ import pytest
 
 from firedevs.cli import main
 from firedevs.devs import to_dot
-from tests.devs.test_dot import _nested
-from tests.devs.test_trace_files import PIPELINE_TRACE
+from tests.devs.models import PIPELINE_TRACE, nested
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
 
 def test_dot_of_a_factory_in_an_importable_module(capsys: pytest.CaptureFixture[str]) -> None:
-    assert main(["devs", "dot", "tests.devs.test_dot:_nested"]) == 0
-    assert capsys.readouterr().out == to_dot(_nested())
+    assert main(["devs", "dot", "tests.devs.models:nested"]) == 0
+    assert capsys.readouterr().out == to_dot(nested())
 
 
 def test_dot_of_a_factory_in_a_python_file_to_a_file(tmp_path: Path) -> None:
@@ -66,7 +65,7 @@ def test_a_file_with_dataclasses_imports_and_a_dotted_factory_resolves(tmp_path:
 
 def test_trace_with_filters_and_outputs_to_files(tmp_path: Path) -> None:
     trace, outputs = tmp_path / "trace.jsonl", tmp_path / "outputs.csv"
-    arguments = ["devs", "trace", "tests.devs.test_trace_files:_pipeline", "--until", "2", "--kind", "output",
+    arguments = ["devs", "trace", "tests.devs.models:pipeline", "--until", "2", "--kind", "output",
                  "--kind", "external", "--model", "*.rec", "--out", str(trace)]
     assert main(arguments) == 0
     written = [json.loads(line) for line in trace.read_text(encoding="utf-8").splitlines()]
@@ -112,11 +111,11 @@ def test_a_failing_simulation_exits_2_and_keeps_the_trace_up_to_the_failure(
         ("no_such_module_xyz:build", "no module named 'no_such_module_xyz'"),
         ("tests.devs.no_such_module:build", "no module named 'tests.devs.no_such_module'"),
         ("no/such/file.py:build", "no Python file 'no/such/file.py'"),
-        ("tests.devs.test_dot:no_such_factory", "has no 'no_such_factory'"),
-        ("tests.devs.test_dot:PIPELINE", "has no 'PIPELINE'"),
-        ("tests.devs.test_dot:ParsedDot.__doc__", "is not callable"),
+        ("tests.devs.models:no_such_factory", "has no 'no_such_factory'"),
+        ("tests.devs.models:PIPELINE", "has no 'PIPELINE'"),  # the name whole, not a prefix of PIPELINE_TRACE
+        ("tests.devs.models:Generator.__doc__", "is not callable"),
         ("tests.devs.models:Generator", "cannot be called without arguments"),
-        ("tests.devs.test_dot:ParsedDot", "returned ParsedDot("),
+        ("fractions:Fraction", "returned Fraction(0, 1)"),
     ],
 )
 def test_bad_targets_exit_2_with_a_clear_message(target: str, message: str, capsys: pytest.CaptureFixture[str]) -> None:
@@ -132,7 +131,7 @@ def test_a_failing_import_inside_the_users_module_is_not_passed_off_as_a_missing
 
 
 def test_bad_options_exit_2(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    target = "tests.devs.test_trace_files:_pipeline"
+    target = "tests.devs.models:pipeline"
     with pytest.raises(SystemExit) as exit_info:
         main(["devs", "trace", target, "--until", "1", "--kind", "outputs"])
     assert exit_info.value.code == 2

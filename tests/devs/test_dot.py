@@ -10,9 +10,9 @@ from dataclasses import dataclass, field
 
 import pytest
 
-from firedevs.devs import Atomic, Coupled, InPort, OutPort, close, to_dot
+from firedevs.devs import Atomic, Coupled, InPort, close, to_dot
 from firedevs.errors import ModelError
-from tests.devs.models import Generator, Recorder
+from tests.devs.models import Generator, Recorder, nested
 
 _CLUSTER = re.compile(r"^subgraph cluster_(\w+) \{$")
 _LABEL = re.compile(r"^label=<(.*)>;$")
@@ -74,30 +74,9 @@ def _parse(text: str) -> ParsedDot:
     return parsed
 
 
-def _nested() -> Coupled:
-    """top holds mid (a generator and a relay ``rec``) and a ``sink``; couplings of every kind, at both levels."""
-    top, mid = Coupled("top"), Coupled("mid")
-    gen, rec, sink = Generator("gen"), Recorder("rec"), Recorder("sink")
-    mid.add_components(gen, rec)
-    mid.add_in_port("in", int)
-    mid.add_out_port("out", int)
-    mid.add_out_port("tick", int)
-    mid.connect(mid, "in", rec, "in")  # EIC
-    mid.connect(gen, "out", rec, "in")  # IC
-    mid.connect(rec, "out", mid, "out")  # EOC
-    mid.connect(gen, "out", mid, "tick")  # EOC, fan-out with the IC
-    top.add_components(mid, sink)
-    top.add_in_port("in", int)
-    top.add_out_port("out", int)
-    top.connect(top, "in", mid, "in")  # EIC into a coupled component
-    top.connect(mid, "out", sink, "in")  # IC from a coupled component
-    top.connect(mid, "tick", top, "out")  # EOC from a coupled component
-    return top
-
-
 def test_every_coupling_is_one_edge_between_the_right_ports() -> None:
-    parsed = _parse(to_dot(_nested()))
-    # By hand, from the connect() calls above.
+    parsed = _parse(to_dot(nested()))
+    # By hand, from the connect() calls of tests.devs.models.nested.
     assert parsed.edges == {
         ("dashed", "top.mid", "in", "top.mid.rec", "in"),
         ("solid", "top.mid.gen", "out", "top.mid.rec", "in"),
@@ -112,7 +91,7 @@ def test_every_coupling_is_one_edge_between_the_right_ports() -> None:
 
 
 def test_every_port_is_drawn_even_when_not_coupled() -> None:
-    parsed = _parse(to_dot(_nested()))
+    parsed = _parse(to_dot(nested()))
     assert sorted(parsed.ports.values()) == [
         ("top", "in"), ("top", "out"),
         ("top.mid", "in"), ("top.mid", "out"), ("top.mid", "tick"),
@@ -151,7 +130,7 @@ def test_names_that_mean_something_in_dot_or_html_come_back_unchanged() -> None:
 def test_an_atomic_model_is_one_node_and_a_closed_model_is_atomic() -> None:
     parsed = _parse(to_dot(Generator("gen")))
     assert parsed.models == {"m0": "gen"} and parsed.edges == set()
-    closed = _parse(to_dot(close(_nested())))
+    closed = _parse(to_dot(close(nested())))
     assert sorted(closed.ports.values()) == [("top", "in"), ("top", "out")]
 
 
@@ -161,7 +140,7 @@ def test_not_a_model_is_refused() -> None:
 
 
 @pytest.mark.skipif(shutil.which("dot") is None, reason="Graphviz's dot is not installed (apt-get install graphviz)")
-@pytest.mark.parametrize("build", [_nested, _odd_model])
+@pytest.mark.parametrize("build", [nested, _odd_model])
 def test_graphviz_renders_the_text(build) -> None:
     result = subprocess.run(["dot", "-Tsvg"], input=to_dot(build()), capture_output=True, text=True, check=False)
     assert result.returncode == 0, result.stderr

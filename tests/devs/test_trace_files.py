@@ -16,7 +16,6 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from firedevs.devs import (
-    Coupled,
     FileFormat,
     OutputEvent,
     OutputWriter,
@@ -29,38 +28,7 @@ from firedevs.devs import (
     to_json_value,
 )
 from firedevs.errors import InvalidInputError
-from tests.devs.models import Generator, Recorder
-
-
-def _pipeline() -> Coupled:
-    """top: gen (2 values, period 1) -> sub.rec, which relays after 0.5 to top's output ``out``."""
-    top, sub = Coupled("top"), Coupled("sub")
-    gen, rec = Generator("gen", period=1.0, count=2), Recorder("rec", delay=0.5)
-    sub.add_component(rec)
-    sub.add_in_port("in", int)
-    sub.add_out_port("out", int)
-    sub.connect(sub, "in", rec, "in")
-    sub.connect(rec, "out", sub, "out")
-    top.add_components(gen, sub)
-    top.add_out_port("out", int)
-    top.connect(gen, "out", sub, "in")
-    top.connect(sub, "out", top, "out")
-    return top
-
-
-# The run of _pipeline, worked by hand: gen fires at 1 and 2, rec relays at 1.5 and 2.5.
-PIPELINE_TRACE = [
-    {"time": 1.0, "step": 0, "kind": "output", "model": "top.gen", "detail": ["out", [0]]},
-    {"time": 1.0, "step": 0, "kind": "internal", "model": "top.gen", "detail": [1, 1.0]},
-    {"time": 1.0, "step": 0, "kind": "external", "model": "top.sub.rec", "detail": [0]},
-    {"time": 1.5, "step": 0, "kind": "output", "model": "top.sub.rec", "detail": ["out", [0]]},
-    {"time": 1.5, "step": 0, "kind": "internal", "model": "top.sub.rec", "detail": []},
-    {"time": 2.0, "step": 0, "kind": "output", "model": "top.gen", "detail": ["out", [1]]},
-    {"time": 2.0, "step": 0, "kind": "internal", "model": "top.gen", "detail": [2, 1.0]},
-    {"time": 2.0, "step": 0, "kind": "external", "model": "top.sub.rec", "detail": [1]},
-    {"time": 2.5, "step": 0, "kind": "output", "model": "top.sub.rec", "detail": ["out", [1]]},
-    {"time": 2.5, "step": 0, "kind": "internal", "model": "top.sub.rec", "detail": []},
-]
+from tests.devs.models import PIPELINE_TRACE, pipeline
 
 
 def _json_lines(path: Path) -> list[dict]:
@@ -70,7 +38,7 @@ def _json_lines(path: Path) -> list[dict]:
 def test_a_trace_file_holds_every_record_of_a_hand_worked_run(tmp_path: Path) -> None:
     path = tmp_path / "trace.jsonl"
     with TraceWriter(path) as trace:
-        Simulator(_pipeline(), tracer=trace).run()
+        Simulator(pipeline(), tracer=trace).run()
     assert _json_lines(path) == PIPELINE_TRACE
     assert (trace.written, trace.skipped) == (len(PIPELINE_TRACE), 0)
 
@@ -78,7 +46,7 @@ def test_a_trace_file_holds_every_record_of_a_hand_worked_run(tmp_path: Path) ->
 def test_csv_trace_has_a_header_and_the_detail_as_json_text(tmp_path: Path) -> None:
     path = tmp_path / "trace.csv"
     with TraceWriter(path, file_format=FileFormat.CSV) as trace:
-        Simulator(_pipeline(), tracer=trace).run()
+        Simulator(pipeline(), tracer=trace).run()
     with path.open(encoding="utf-8", newline="") as stream:
         rows = list(csv.DictReader(stream))
     assert [
@@ -105,7 +73,7 @@ def test_the_model_filter_keeps_the_matching_models_and_their_descendants(
 ) -> None:
     stream = io.StringIO()
     trace = TraceWriter(stream, models=patterns)
-    Simulator(_pipeline(), tracer=trace).run()
+    Simulator(pipeline(), tracer=trace).run()
     kept = [json.loads(line) for line in stream.getvalue().splitlines()]
     assert kept == [record for record in PIPELINE_TRACE if record["model"] in kept_models]
     assert trace.written + trace.skipped == len(PIPELINE_TRACE)
@@ -114,7 +82,7 @@ def test_the_model_filter_keeps_the_matching_models_and_their_descendants(
 def test_the_kind_filter_keeps_only_those_kinds() -> None:
     stream = io.StringIO()
     trace = TraceWriter(stream, kinds=[TraceKind.OUTPUT, TraceKind.EXTERNAL], models="top.sub")
-    Simulator(_pipeline(), tracer=trace).run()
+    Simulator(pipeline(), tracer=trace).run()
     kept = [json.loads(line) for line in stream.getvalue().splitlines()]
     assert kept == [
         r for r in PIPELINE_TRACE if r["kind"] in ("output", "external") and r["model"] == "top.sub.rec"
@@ -221,7 +189,7 @@ def test_times_read_back_as_the_same_floats() -> None:
 
 
 def test_output_writer_takes_a_simulators_outputs_one_event_at_a_time(tmp_path: Path) -> None:
-    simulator = Simulator(_pipeline())
+    simulator = Simulator(pipeline())
     simulator.run()
     path = tmp_path / "outputs.jsonl"
     with OutputWriter(path) as outputs:
@@ -248,7 +216,7 @@ def test_trace_recorder_and_trace_writer_see_the_same_records() -> None:
     """The writer, as a tracer, is called once per record and in the simulator's order."""
     recorder, stream = TraceRecorder(), io.StringIO()
     trace = TraceWriter(stream)
-    Simulator(_pipeline(), tracer=lambda record: (recorder(record), trace(record))).run()
+    Simulator(pipeline(), tracer=lambda record: (recorder(record), trace(record))).run()
     lines = [json.loads(line) for line in stream.getvalue().splitlines()]
     assert [(r["time"], r["step"], r["kind"], r["model"]) for r in lines] == [
         (r.time, r.step, r.kind.value, r.model) for r in recorder.records
