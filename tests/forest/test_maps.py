@@ -19,7 +19,7 @@ from firedevs.forest.perimeters import perimeters
 from firedevs.forest.result import FireResult
 from firedevs.forest.scenario import BUILTIN_SCENARIOS, Grid
 
-from .test_outputs import ARRIVAL, CELL_M, COLS, ROWS, _landscape_result, result
+from .results import ARRIVAL, CELL_M, COLS, ROWS, landscape_result, result
 
 BURNED, UNBURNED, NONFLAMMABLE = (0, 0), (1, 3), (2, 3)  # cells of the hand-made fire
 UNBURNED_RGB = tuple(round(255 * c) for c in maps._UNBURNED_RGB)
@@ -99,7 +99,7 @@ def test_perimeters_map_over_fuel_colours(tmp_path: Path) -> None:
 
 
 def test_perimeters_map_over_a_hillshade(tmp_path: Path) -> None:
-    made = _landscape_result(tmp_path)
+    made = landscape_result(tmp_path)
     landscape = made.scenario.landscape
     hill = np.array([[0, 5, 9, 5], [3, 12, 20, 9], [0, 6, 11, 4]], dtype=np.int16)
     made = dataclasses.replace(made, scenario=dataclasses.replace(
@@ -115,7 +115,7 @@ def test_perimeters_map_over_a_hillshade(tmp_path: Path) -> None:
 
 
 def test_flat_elevation_falls_back_to_fuel_colours(tmp_path: Path) -> None:
-    made = _landscape_result(tmp_path)
+    made = landscape_result(tmp_path)
     flat = dataclasses.replace(made.scenario.landscape, elevation_m=np.full((ROWS, COLS), 250, np.int16))
     made = dataclasses.replace(made, scenario=dataclasses.replace(made.scenario, landscape=flat))
     georef = georeference(made)

@@ -15,7 +15,7 @@ import pytest
 import rasterio
 from PIL import Image
 
-from firedevs.errors import FiredevsError, InvalidInputError, ScenarioError
+from firedevs.errors import FiredevsError, InvalidInputError
 from firedevs.fire import FuelMoisture, Neighbourhood, surface_fire
 from firedevs.forest import outputs
 from firedevs.forest.outputs import (
@@ -28,66 +28,11 @@ from firedevs.forest.outputs import (
     write_outputs,
 )
 from firedevs.forest.result import CellPhase, FireResult, burning_phase
-from firedevs.forest.scenario import (
-    Form,
-    Grid,
-    Ignition,
-    Scenario,
-    Terrain,
-    WeatherEntry,
-    load_scenario,
-    scenario_to_toml,
-)
-from firedevs.gis import SlopeUnits, read_geotiff_landscape
+from firedevs.forest.scenario import Form, Grid, load_scenario, scenario_to_toml
+from firedevs.gis import SlopeUnits
 
-from ..gis.rasters import CRS_UTM13, TRANSFORM, write_layers
-
-NAN = math.nan
-ROWS, COLS, CELL_M = 3, 4, 2.0  # not square, and cells of 2 m, so that rows/cols or sizes cannot be swapped
-
-# Arrival times by hand: row 0 (north) burns first, one cell never ignites, (2, 3) is nonflammable.
-ARRIVAL = np.array(
-    [
-        [0.0, 10.0, 10.0, 25.5],
-        [10.0, 10.0, 30.0, NAN],
-        [40.0, 50.0, 60.0, NAN],
-    ]
-)
-U, N, F, B2, B3, B4, B5, A = (phase.value for phase in CellPhase)
-SNAPSHOT_30 = np.array([[A, B5, B4, B3], [B2, F, F, U], [U, U, U, N]], dtype=np.uint8)
-SNAPSHOT_12_5 = np.array([[B3, F, F, U], [F, F, U, U], [U, U, U, N]], dtype=np.uint8)
-
-
-def scenario(report_times: tuple[float, ...] = (12.5, 30.0)) -> Scenario:
-    return Scenario(
-        name="hand-made",
-        grid=Grid(ROWS, COLS, CELL_M),
-        fuel_model=1,
-        moisture=FuelMoisture(0.03, 0.04, 0.05, 0.7, 1.0),
-        terrain=Terrain(0.0, 0.0),
-        weather=(WeatherEntry(0.0, 1.0, 0.0),),
-        ignitions=(Ignition(0, 0, 0.0),),
-        nonflammable=((2, 3),),
-        report_times_s=report_times,
-    )
-
-
-def result(**change: object) -> FireResult:
-    made = FireResult(
-        scenario=scenario(),
-        form=Form.ATOMIC,
-        arrival_time_s=ARRIVAL.copy(),
-        snapshots={12.5: SNAPSHOT_12_5, 30.0: SNAPSHOT_30},
-        end_time_s=75.0,
-        ignited_cells=10,
-        wall_s=1.5,
-        simulate_s=1.0,
-        build_s=0.25,
-        peak_rss_mib=123.4,
-        model_bytes=120,
-    )
-    return dataclasses.replace(made, **change)
-
+from ..gis.rasters import CRS_UTM13, TRANSFORM
+from .results import ARRIVAL, CELL_M, COLS, NAN, ROWS, SNAPSHOT_30, TWO_WINDS, landscape_result, result, scenario
 
 CELL_HA = CELL_M**2 / 10_000.0  # 1 ha = 10,000 m^2
 
@@ -382,9 +327,6 @@ def test_output_permissions_follow_the_umask(tmp_path: Path) -> None:
 # its arrival.  They catch the weather at time 0 used throughout, the entry before a change used at the
 # very time of the change (searchsorted side="left"), rows and cols swapped, and percent read as degrees.
 
-TWO_WINDS = (WeatherEntry(0.0, 1.0, 0.0), WeatherEntry(30.0, 3.0, 90.0))
-
-
 def test_head_fire_follows_the_weather_at_arrival(tmp_path: Path) -> None:
     made = dataclasses.replace(result(), scenario=dataclasses.replace(scenario(), weather=TWO_WINDS))
     rate, intensity = outputs.head_fire_at_ignition(made)
@@ -427,21 +369,8 @@ def test_head_fire_rasters_are_written(tmp_path: Path) -> None:
             assert raster.bounds == (0.0, 0.0, COLS * CELL_M, ROWS * CELL_M) and raster.crs is None
 
 
-def _landscape_result(tmp_path: Path) -> FireResult:
-    fuel = np.array([[1, 2, 102, 165], [1, 98, 122, 1], [101, 101, 1, 1]], dtype=np.int16)
-    slope = np.array([[0, 10, 50, 100], [20, 0, 30, 5], [0, 1, 2, 3]], dtype=np.int16)  # percent
-    aspect = np.array([[0, 45, 90, 135], [180, 225, 270, 315], [-1, 10, 20, 30]], dtype=np.int16)
-    layers = write_layers(tmp_path, fuel, slope, aspect)
-    landscape = read_geotiff_landscape(layers["fuel"], layers["slope"], layers["aspect"], SlopeUnits.PERCENT)
-    on_map = Scenario(name="on-map", landscape=landscape, moisture=FuelMoisture(0.06, 0.07, 0.08, 0.6, 0.9),
-                      weather=TWO_WINDS, ignitions=(Ignition(0, 0, 0.0),), report_times_s=(30.0,))  # fmt: skip
-    arrival = ARRIVAL.copy()
-    arrival[1, 1] = NAN  # water never burns
-    return dataclasses.replace(result(), scenario=on_map, arrival_time_s=arrival, snapshots={})
-
-
 def test_landscape_outputs_carry_its_crs_and_transform(tmp_path: Path) -> None:
-    made = _landscape_result(tmp_path)
+    made = landscape_result(tmp_path)
     write_outputs(made, tmp_path / "out")
     for name in ("arrival_time.tif", "spread_rate.tif", "fireline_intensity.tif"):
         with rasterio.open(tmp_path / "out" / name) as raster:
@@ -450,7 +379,7 @@ def test_landscape_outputs_carry_its_crs_and_transform(tmp_path: Path) -> None:
 
 
 def test_landscape_head_fire_is_each_cells_own(tmp_path: Path) -> None:
-    made = _landscape_result(tmp_path)
+    made = landscape_result(tmp_path)
     rate, intensity = outputs.head_fire_at_ignition(made)
     landscape = made.scenario.landscape
     for (row, col), arrival in np.ndenumerate(made.arrival_time_s):
@@ -467,7 +396,7 @@ def test_landscape_head_fire_is_each_cells_own(tmp_path: Path) -> None:
 
 
 def test_landscape_built_in_memory_is_written_beside_the_scenario(tmp_path: Path) -> None:
-    made = _landscape_result(tmp_path)
+    made = landscape_result(tmp_path)
     read = made.scenario.landscape
     # Built in memory: uint8 fuel (no room for NO_FUEL), float64 slopes, and an elevation layer.
     in_memory = dataclasses.replace(read, fuel=read.fuel.astype(np.uint8), slope=read.slope.astype(np.float64),
@@ -491,7 +420,7 @@ def test_landscape_built_in_memory_is_written_beside_the_scenario(tmp_path: Path
 def test_head_fire_by_blocks_of_rows(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     """Block by block (one row at a time here) gives the same rasters: catches a block's rows not shifted
     back to the grid's (every block written over the first rows)."""
-    made = _landscape_result(tmp_path)
+    made = landscape_result(tmp_path)
     whole = outputs.head_fire_at_ignition(made)
     monkeypatch.setattr(outputs, "_FIRE_CHUNK_CELLS", 1)
     by_row = outputs.head_fire_at_ignition(made)

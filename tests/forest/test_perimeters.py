@@ -20,7 +20,7 @@ from firedevs.forest.scenario import Ignition, Scenario, WeatherEntry
 from firedevs.gis import read_ascii_grid, read_lcp
 
 from ..gis.rasters import CRS_UTM13, TRANSFORM, flatland_lcp, shared_data
-from .test_outputs import ARRIVAL, CELL_M, ROWS, _landscape_result, result
+from .results import ARRIVAL, CELL_M, ROWS, landscape_result, result
 
 
 def _cells_box(row0: int, row1: int, col0: int, col1: int, cell: float, rows: int) -> shapely.Polygon:
@@ -72,7 +72,7 @@ def test_rectangle_fire_in_the_written_geojson(tmp_path: Path) -> None:
 
 
 def test_landscape_perimeters_are_in_its_crs(tmp_path: Path) -> None:
-    made = _landscape_result(tmp_path)
+    made = landscape_result(tmp_path)
     write_outputs(made, tmp_path / "out")
     path = tmp_path / "out" / "perimeters.geojson"
     assert pyogrio.read_info(path)["crs"] == "EPSG:32613"
@@ -86,7 +86,7 @@ def test_landscape_perimeters_are_in_its_crs(tmp_path: Path) -> None:
 
 
 def test_ascii_arrival_grid_is_in_minutes_on_the_grid(tmp_path: Path) -> None:
-    made = _landscape_result(tmp_path)
+    made = landscape_result(tmp_path)
     names = {path.name for path in write_outputs(made, tmp_path / "out")}
     assert {"arrival_time.asc", "arrival_time.prj"} <= names
     grid = read_ascii_grid(tmp_path / "out" / "arrival_time.asc")
