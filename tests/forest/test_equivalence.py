@@ -18,22 +18,15 @@ from hypothesis import strategies as st
 
 from firedevs.fire import FuelMoisture, SpreadOptions, get_fuel_model, surface_fire
 from firedevs.forest.rates import landscape_rates
-from firedevs.forest.result import FireResult
 from firedevs.forest.run import simulate
 from firedevs.forest.scenario import Form, Grid, Ignition, Scenario, Terrain, WeatherEntry
 from firedevs.gis import SlopeUnits
+from tests.forest.form_checks import assert_same_fire
 from tests.forest.heterogeneous import heterogeneous_scenarios, patchwork_scenario
 
 # Anderson 1982 (1, 2, 3, 8, 10) and Scott and Burgan 2005 (GR1, GS2, TU5, TL9) models: from fast
 # grass (FM3) to slow timber litter (FM8), so spread rates span orders of magnitude.
 FUEL_CODES = (1, 2, 3, 8, 10, 101, 122, 165, 189)
-
-# Both forms evaluate t_ref + distance / rate with the same float64 operations (spread.py and
-# _front.py); arrival times can differ only where the simulator's clock (sums of time advances)
-# and the cells' own times are added in a different order, a few ulps. 1e-9 relative is the
-# issue's criterion and leaves ~7 orders of magnitude of margin over that rounding.
-RTOL = 1e-9
-
 
 def test_fuel_codes_are_standard_models() -> None:
     for code in FUEL_CODES:
@@ -109,19 +102,6 @@ def scenarios(draw: st.DrawFn) -> Scenario:
         report_times_s=tuple(report_times),
         length_to_breadth=draw(st.one_of(st.none(), st.floats(1.0, 4.0)), label="length_to_breadth"),
     )
-
-
-def assert_same_fire(coupled: FireResult, atomic: FireResult) -> None:
-    """Same cells ignited, same arrival times to RTOL, same maps at the report times, same end."""
-    a, b = coupled.arrival_time_s, atomic.arrival_time_s
-    np.testing.assert_array_equal(np.isnan(a), np.isnan(b), err_msg="cells ignited differ")
-    burnt = ~np.isnan(a)
-    np.testing.assert_allclose(a[burnt], b[burnt], rtol=RTOL, atol=0)
-    assert coupled.ignited_cells == atomic.ignited_cells
-    assert coupled.snapshots.keys() == atomic.snapshots.keys()
-    for time_s, phases in coupled.snapshots.items():
-        np.testing.assert_array_equal(phases, atomic.snapshots[time_s], err_msg=f"map at {time_s} s")
-    assert coupled.end_time_s == pytest.approx(atomic.end_time_s, rel=RTOL, abs=0.0)
 
 
 # Most examples have a few dozen cells (a 12 x 12 coupled model runs in ~0.05 s): 300 take ~5 s.

@@ -17,8 +17,8 @@ from firedevs.fire import FuelMoisture
 from firedevs.forest.run import simulate
 from firedevs.forest.scenario import Form, Ignition, Scenario, WeatherEntry
 from firedevs.gis import SlopeUnits, read_geotiff_landscape
+from tests.forest.form_checks import assert_same_fire
 from tests.forest.oracle import arrival_times
-from tests.forest.test_equivalence import assert_same_fire
 from tests.gis.rasters import shared_data
 
 WINDOW = (400, 480, 32, 32)  # row, col, rows, cols

@@ -31,10 +31,10 @@ from firedevs.forest.result import CellPhase, burning_phase
 from firedevs.forest.run import burning_phases, simulate
 from firedevs.forest.scenario import Form, Ignition, Scenario
 from tests.forest import landscapes
+from tests.forest.form_checks import assert_same_fire
 from tests.forest.heterogeneous import heterogeneous_scenarios, patchwork_scenario
 from tests.forest.landscapes import on_landscape, weather_entries
 from tests.forest.oracle_checks import assert_matches_oracle
-from tests.forest.test_equivalence import assert_same_fire
 
 LARGER = (Neighbourhood.KNIGHT_16, Neighbourhood.SQUARE_24)
 
