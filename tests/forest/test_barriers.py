@@ -26,6 +26,7 @@ Wrong implementations these tests catch:
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 
 import numpy as np
@@ -35,11 +36,13 @@ import rasterio.features
 import shapely
 
 from firedevs.fire import Neighbourhood
+from firedevs.forest.farsite_project import farsite_scenario
 from firedevs.forest.run import simulate
 from firedevs.forest.scenario import Form, Scenario, load_scenario
 
 from ..gis.rasters import CELL_M, ORIGIN_X, ORIGIN_Y, TRANSFORM, write_layers
-from ..gis.test_vectors import _write
+from ..gis.vector_files import write_vector
+from . import farsite_projects
 from .oracle import arrival_times
 from .oracle_checks import RTOL  # the forms against the oracle: the same delays summed in another order
 
@@ -72,7 +75,8 @@ def _scenario_file(tmp_path: Path, side: int, line: tuple, neighbourhood: Neighb
     from the south-west corner onto the barrier line, the line as ``vector`` (.geojson or .shp)."""
     write_layers(tmp_path, np.ones((side, side), np.int16), slope=np.zeros((side, side), np.int16),
                  aspect=np.zeros((side, side), np.int16))  # fmt: skip
-    barrier = _write(tmp_path / f"barrier{vector}", [shapely.LineString([_map(*p) for p in line])], crs="EPSG:32613")
+    map_line = shapely.LineString([_map(*p) for p in line])
+    barrier = write_vector(tmp_path / f"barrier{vector}", [map_line], crs="EPSG:32613")  # the rasters' UTM 13N
     path = tmp_path / "fire.toml"
     path.write_text(f"""\
 name = "barrier"
@@ -143,8 +147,6 @@ def test_a_diagonal_barrier_line_stops_the_fire(tmp_path: Path, form: Form, side
 def test_a_cell_centre_barrier_leaks_with_8_neighbours(tmp_path: Path, form: Form) -> None:
     """The mutation: the same line burned by cell centres (8-connected on the diagonal) instead of every cell it
     touches. The fire gets through between two barrier cells touching at a corner, so the check above fails."""
-    import dataclasses
-
     side = 14
     line = LINES["diagonal off vertices"](side)
     scenario = load_scenario(_scenario_file(tmp_path, side, line, Neighbourhood.MOORE_8, ".geojson"))
@@ -162,15 +164,11 @@ def test_a_farsite_project_s_barrier_line_stops_the_fire(tmp_path: Path, form: F
                                                          neighbourhood: Neighbourhood) -> None:  # fmt: skip
     """The same through a FARSITE project (`farsite_scenario`, its ``--barrier`` shapefile) on its 20 x ``side``
     (30) grid, the winds turning through the afternoon: nothing burns on the far side of a diagonal line."""
-    from firedevs.forest.farsite_project import farsite_scenario
-
-    from . import test_farsite_project as project
-
-    files = project._project(tmp_path)
+    files = farsite_projects.project(tmp_path)
     # From the north edge at column 12 to the east edge at row 18: the ignition, cell (10, 5), is west of it.
-    assert side == project.COLS
+    assert side == farsite_projects.COLS
     line = ((12.0, 0.0), (30.0, 18.0))
-    road = _write(tmp_path / "road.shp", [shapely.LineString([project._map(*p) for p in line])])
+    road = write_vector(tmp_path / "road.shp", [shapely.LineString([farsite_projects.map_point(*p) for p in line])])
     scenario = farsite_scenario(files["input"], lcp=files["lcp"], ignition=files["ignition"], barriers=[road],
                                 neighbourhood=neighbourhood).scenario  # fmt: skip
     arrival = simulate(scenario, form).arrival_time_s

@@ -22,6 +22,7 @@ from firedevs.forest.scenario import BUILTIN_SCENARIOS, Form, Grid, load_scenari
 from firedevs.forest.worker import FormRun
 
 from ..gis.rasters import TRANSFORM, flatland_lcp, landfire, write_layers, write_tif
+from . import farsite_projects
 
 # 20 x 20 cells: two ignitions at different times, a wind change mid-fire, a nonflammable wall.
 TINY = """\
@@ -547,9 +548,7 @@ def test_the_option_overrides_the_scenario_s_neighbourhood(tiny: Path) -> None:
 def test_the_neighbourhood_of_a_farsite_project(tmp_path: Path) -> None:
     """`--farsite ... --neighbourhood 16`, and the [farsite] TOML form's [run] neighbourhood; a [farsite] scenario's
     [run] takes nothing else (its times are the project's)."""
-    from .test_farsite_project import _project
-
-    files = _project(tmp_path)
+    files = farsite_projects.project(tmp_path)
     project = ["--farsite", str(files["input"]), "--lcp", str(files["lcp"]), "--ignition", str(files["ignition"])]
     assert _run_args(*project)[0].neighbourhood == 8
     assert _run_args(*project, "--neighbourhood", "16")[0].neighbourhood == 16

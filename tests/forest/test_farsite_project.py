@@ -9,13 +9,8 @@ import re
 from pathlib import Path
 
 import numpy as np
-import pyogrio.raw
 import pytest
-import rasterio
-import rasterio.shutil
 import shapely
-from rasterio.crs import CRS
-from rasterio.transform import Affine
 
 from firedevs.cli import main
 from firedevs.cli._progress import ProgressBar
@@ -26,58 +21,14 @@ from firedevs.forest.rates import landscape_rates
 from firedevs.forest.run import simulate
 from firedevs.forest.scenario import Form, load_scenario, scenario_to_toml
 
-# A 20 x 30 grid of 30 m cells in CONUS Albers (EPSG:5070), its north-west corner at (1000, 2000).
-ROWS, COLS, CELL = 20, 30, 30.0
-X0, Y0 = 1000.0, 2000.0
+from ..gis.vector_files import write_vector
+from .farsite_projects import CELL, COLS, RAWS, ROWS, map_point, project
+
 MPH_TO_MPS = 0.44704  # 1 mile (1609.344 m) per hour, exact by definition
-RAWS = "RAWS_ELEVATION: 500\nRAWS_UNITS: English\nRAWS: 3\n" + "".join(
-    f"2013 4 26 {hour}00 77 25 0.00 {speed} {direction} 25\n"
-    for hour, speed, direction in ((12, 3, 0), (13, 6, 90), (14, 3, 180))
-)
-
-
-def _map(col: float, row: float) -> tuple[float, float]:
-    return X0 + col * CELL, Y0 - row * CELL
-
-
-def _write_lcp(path: Path, *, latitude: int = 45, fuel: np.ndarray | None = None) -> Path:
-    """A flat landscape (grass, fuel model 1, unless `fuel` says otherwise; elevation 100 m) as an LCP file,
-    through GDAL's LCP driver."""
-    bands = np.zeros((5, ROWS, COLS), dtype=np.int16)  # elevation, slope, aspect, fuel, canopy cover
-    bands[0], bands[3] = 100, 1 if fuel is None else fuel
-    staging = path.with_suffix(".staging.tif")
-    with rasterio.open(staging, "w", driver="GTiff", width=COLS, height=ROWS, count=5, dtype="int16",
-                       crs=CRS.from_epsg(5070), transform=Affine(CELL, 0.0, X0, 0.0, -CELL, Y0)) as raster:  # fmt: skip
-        raster.write(bands)
-    rasterio.shutil.copy(staging, path, driver="LCP", LATITUDE=latitude, LINEAR_UNIT="METER")
-    return path
-
-
-def _write_vector(path: Path, geometries: list, *, crs: str | None = "EPSG:5070") -> Path:
-    kind = {0: "Point", 1: "LineString", 3: "Polygon"}[shapely.get_type_id(geometries[0])]
-    pyogrio.raw.write(path, shapely.to_wkb(np.array(geometries, dtype=object)), [], [], geometry_type=kind, crs=crs)
-    return path
-
-
-def _project(tmp_path: Path, *, raws: str = RAWS, extra: str = "", end: str = "1500",
-             moistures: str = "1\n0 3 4 6 70 100\n", fuel: np.ndarray | None = None) -> dict[str, Path]:
-    """inputs file (its RAWS stream in weather.raws), landscape and a one-point ignition at cell (10, 5)."""
-    (tmp_path / "weather.raws").write_text(raws)
-    inputs = tmp_path / "project.input"
-    inputs.write_text(
-        "FARSITE INPUTS FILE VERSION 1.0\nFARSITE_START_TIME: 04 26 1200\n"
-        f"FARSITE_END_TIME: 04 26 {end}\nFARSITE_TIMESTEP: 60\nFUEL_MOISTURES_DATA: {moistures}"
-        "RAWS_FILE: C:/elsewhere/weather.raws\n" + extra  # found beside the inputs file, as FARSITE projects need
-    )
-    return {
-        "input": inputs,
-        "lcp": _write_lcp(tmp_path / "land.lcp", fuel=fuel),
-        "ignition": _write_vector(tmp_path / "ignition.shp", [shapely.Point(_map(5.5, 10.5))]),
-    }
 
 
 def test_a_project_reads_as_a_scenario_in_si_units(tmp_path: Path) -> None:
-    files = _project(tmp_path, extra="FARSITE_SPOT_PROBABILITY: 0.05\n")
+    files = project(tmp_path, extra="FARSITE_SPOT_PROBABILITY: 0.05\n")
     built = farsite_scenario(files["input"], lcp=files["lcp"], ignition=files["ignition"],
                              dead_moisture=DeadMoistureModel.NONE)  # fmt: skip
     scenario = built.scenario
@@ -101,7 +52,7 @@ def test_nelson_moistures_at_each_interval_middle(tmp_path: Path) -> None:
     model: FARSITE's 1-h rule (4 E + M10) / 5 starts from E = the input 1-h 3 % and M10 = 4 %, so the first
     half hour's 1-h lies between 3.2 % and 4 % (docs/farsite.md); live moistures stay as given.  Catches
     moistures taken at the entry's start (3.2 % exactly) or never conditioned (3 %)."""
-    files = _project(tmp_path)
+    files = project(tmp_path)
     built = farsite_scenario(files["input"], lcp=files["lcp"], ignition=files["ignition"])
     moistures = [entry.moisture for entry in built.scenario.weather]
     assert all(m is not None for m in moistures)
@@ -114,7 +65,7 @@ def test_nelson_moistures_at_each_interval_middle(tmp_path: Path) -> None:
 def test_the_rates_burn_each_entry_s_own_moisture(tmp_path: Path) -> None:
     """The table's head rate under each entry is behave's (firedevs.fire.surface_fire) for that entry's
     moisture; catches a table built from the scenario's one moisture for every entry."""
-    files = _project(tmp_path)
+    files = project(tmp_path)
     scenario = farsite_scenario(files["input"], lcp=files["lcp"], ignition=files["ignition"]).scenario
     rates = landscape_rates(scenario)
     for k, entry in enumerate(scenario.weather):
@@ -127,8 +78,9 @@ def test_the_rates_burn_each_entry_s_own_moisture(tmp_path: Path) -> None:
 
 
 def test_the_toml_form_gives_the_same_scenario_and_round_trips(tmp_path: Path) -> None:
-    files = _project(tmp_path)
-    barrier = _write_vector(tmp_path / "road.shp", [shapely.LineString([_map(0.5, 3.5), _map(29.5, 3.5)])])
+    files = project(tmp_path)
+    road = shapely.LineString([map_point(0.5, 3.5), map_point(29.5, 3.5)])
+    barrier = write_vector(tmp_path / "road.shp", [road])
     toml = tmp_path / "fire.toml"
     toml.write_text(f'name = "tiny"\n[farsite]\ninput = "project.input"\nlcp = "land.lcp"\nignition = "ignition.shp"\n'
                     '[moisture]\nmodel = "farsite-nelson-2000"\n[[barrier]]\npath = "road.shp"\n')  # fmt: skip
@@ -145,8 +97,9 @@ def test_the_toml_form_gives_the_same_scenario_and_round_trips(tmp_path: Path) -
 
 def test_a_barrier_stops_the_fire(tmp_path: Path) -> None:
     """A road across the grid north of the ignition: nothing north of it burns, though the wind turns."""
-    files = _project(tmp_path)
-    road = _write_vector(tmp_path / "road.shp", [shapely.LineString([_map(0.0, 3.5), _map(30.0, 8.7)])])
+    files = project(tmp_path)
+    line = shapely.LineString([map_point(0.0, 3.5), map_point(30.0, 8.7)])
+    road = write_vector(tmp_path / "road.shp", [line])
     scenario = farsite_scenario(files["input"], lcp=files["lcp"], ignition=files["ignition"], barriers=[road]).scenario
     result = simulate(scenario, Form.ATOMIC)
     burned = ~np.isnan(result.arrival_time_s)
@@ -159,7 +112,7 @@ def test_a_barrier_stops_the_fire(tmp_path: Path) -> None:
 def test_both_forms_agree_on_a_project_with_turning_winds_and_conditioned_moistures(tmp_path: Path) -> None:
     """The coupled cells read the same per-entry table as the atomic form: their arrival times agree to the
     bit, catching a form that falls back to the scenario's one moisture."""
-    files = _project(tmp_path)
+    files = project(tmp_path)
     scenario = farsite_scenario(files["input"], lcp=files["lcp"], ignition=files["ignition"]).scenario
     coupled = simulate(scenario, Form.COUPLED)
     atomic = simulate(scenario, Form.ATOMIC)
@@ -173,7 +126,7 @@ def test_both_forms_agree_on_a_project_with_turning_winds_and_conditioned_moistu
 def test_the_progress_bar_is_fed_and_changes_nothing(tmp_path: Path) -> None:
     """Slicing the run for the bar must not change one arrival time; the bar (drawn at every call with a
     clock that jumps 10 s a call) sees the simulated time grow to the end."""
-    files = _project(tmp_path)
+    files = project(tmp_path)
     scenario = farsite_scenario(files["input"], lcp=files["lcp"], ignition=files["ignition"]).scenario
     ticks = iter(range(0, 10**6, 10))
     stream = io.StringIO()
@@ -194,7 +147,7 @@ def _cli(tmp_path: Path, files: dict[str, Path], *extra: str) -> tuple[int, Path
 
 
 def test_cli_runs_a_project_and_warns(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    files = _project(tmp_path, extra="FARSITE_ACCELERATION_ON: 1\n")
+    files = project(tmp_path, extra="FARSITE_ACCELERATION_ON: 1\n")
     code, out = _cli(tmp_path, files)
     captured = capsys.readouterr()
     assert code == 0, captured.err
@@ -214,14 +167,14 @@ def test_cli_runs_a_project_and_warns(tmp_path: Path, capsys: pytest.CaptureFixt
 def test_cli_bad_input_exits_2_naming_the_file_with_no_output(
     tmp_path: Path, capsys: pytest.CaptureFixture[str], case: str, expected: str
 ) -> None:
-    files = _project(tmp_path)
+    files = project(tmp_path)
     if case == "no weather stream":
         files["input"].write_text(files["input"].read_text().replace("RAWS_FILE: C:/elsewhere/weather.raws\n", ""))
     elif case == "bad raws line":
         bad = RAWS.replace("2013 4 26 1300 77 25 0.00 6 90 25", "2013 4 26 1300 77 25 x 6 90 25")  # line 5
         (tmp_path / "weather.raws").write_text(bad)
     elif case == "ignition outside":
-        _write_vector(files["ignition"], [shapely.Point(_map(40.0, 10.0))])
+        write_vector(files["ignition"], [shapely.Point(map_point(40.0, 10.0))])
     else:
         files["ignition"].with_suffix(".prj").unlink()
     code, out = _cli(tmp_path, files)
@@ -237,16 +190,16 @@ def test_an_ignition_in_another_crs_is_reprojected(tmp_path: Path) -> None:
     (the oracle is pyproj's own transformation of the cell centre, done here)."""
     import pyproj
 
-    files = _project(tmp_path)
+    files = project(tmp_path)
     to_wgs84 = pyproj.Transformer.from_crs(5070, 4326, always_xy=True)
-    lon, lat = to_wgs84.transform(*_map(5.5, 10.5))
-    geographic = _write_vector(tmp_path / "wgs84.shp", [shapely.Point(lon, lat)], crs="EPSG:4326")
+    lon, lat = to_wgs84.transform(*map_point(5.5, 10.5))
+    geographic = write_vector(tmp_path / "wgs84.shp", [shapely.Point(lon, lat)], crs="EPSG:4326")
     scenario = farsite_scenario(files["input"], lcp=files["lcp"], ignition=geographic).scenario
     assert [(i.row, i.col) for i in scenario.ignitions] == [(10, 5)]
 
 
 def test_a_missing_landscape_is_refused(tmp_path: Path) -> None:
-    files = _project(tmp_path)
+    files = project(tmp_path)
     with pytest.raises(DataFileError, match="needs its landscape"):
         farsite_scenario(files["input"], ignition=files["ignition"])
 
@@ -254,8 +207,8 @@ def test_a_missing_landscape_is_refused(tmp_path: Path) -> None:
 def test_barriers_and_the_moisture_model_key_in_an_ordinary_scenario(tmp_path: Path) -> None:
     """[[barrier]] works with a plain [landscape]; a conditioning model needs a [farsite] project's
     weather stream and is refused elsewhere, naming the key."""
-    files = _project(tmp_path)
-    _write_vector(tmp_path / "road.shp", [shapely.LineString([_map(0.5, 3.5), _map(29.5, 3.5)])])
+    files = project(tmp_path)
+    write_vector(tmp_path / "road.shp", [shapely.LineString([map_point(0.5, 3.5), map_point(29.5, 3.5)])])
     body = ('name = "plain"\n[landscape]\nlcp = "land.lcp"\n[moisture]\nMODEL'
             "dead_1h = 0.03\ndead_10h = 0.04\ndead_100h = 0.06\nlive_herb = 0.7\nlive_woody = 1.0\n"
             "[[weather]]\ntime_s = 0\nwind_speed_mps = 1.0\nwind_from_deg = 0\n"
@@ -273,7 +226,7 @@ def test_barriers_and_the_moisture_model_key_in_an_ordinary_scenario(tmp_path: P
 def test_several_moisture_lines_the_most_common_fuel_s_is_burnt_and_the_others_named(tmp_path: Path) -> None:
     fuel = np.ones((ROWS, COLS), dtype=np.int16)
     fuel[:, 20:] = 2  # a third of the cells are fuel model 2, with a line of its own
-    files = _project(tmp_path, moistures="2\n1 3 4 6 70 100\n2 5 6 8 70 100\n", fuel=fuel)
+    files = project(tmp_path, moistures="2\n1 3 4 6 70 100\n2 5 6 8 70 100\n", fuel=fuel)
     built = farsite_scenario(files["input"], lcp=files["lcp"], ignition=files["ignition"],
                              dead_moisture=DeadMoistureModel.NONE)  # fmt: skip
     assert built.scenario.moisture == FuelMoisture(0.03, 0.04, 0.06, 0.70, 1.00)  # fuel model 1's line

@@ -23,6 +23,8 @@ from firedevs.errors import DataFileError, InvalidInputError
 from firedevs.gis import GeoReference
 from firedevs.gis.vectors import PolygonCells, barrier_mask, ignition_cells, move_path_cells
 
+from .vector_files import write_vector
+
 REPO = Path(__file__).resolve().parents[2]
 DATA = Path(os.environ.get("FIREDEVS_SHARED_DATA", REPO.parent / "shared" / "data"))
 FLATLAND = DATA / "farsite-flatland"
@@ -39,17 +41,6 @@ def _map(col: float, row: float) -> tuple[float, float]:
     return X0 + col * CELL, Y0 - row * CELL
 
 
-def _write(path: Path, geometries: list, *, crs: str | None = "EPSG:5070", driver: str | None = None) -> Path:
-    kinds = {shapely.get_type_id(g) for g in geometries}
-    names = {0: "Point", 1: "LineString", 3: "Polygon", 4: "MultiPoint", 5: "MultiLineString", 6: "MultiPolygon"}
-    geometry_type = names[kinds.pop()] if len(kinds) == 1 else "Unknown"
-    pyogrio.raw.write(
-        path, shapely.to_wkb(np.array(geometries, dtype=object)), [], [], geometry_type=geometry_type, crs=crs,
-        driver=driver,
-    )  # fmt: skip
-    return path
-
-
 def _cells(array: np.ndarray) -> set[tuple[int, int]]:
     return {(int(r), int(c)) for r, c in array}
 
@@ -59,7 +50,7 @@ def _cells(array: np.ndarray) -> set[tuple[int, int]]:
 
 def test_points_ignite_their_cell(tmp_path: Path) -> None:
     points = [shapely.Point(_map(3.2, 4.7)), shapely.Point(_map(0.0, 0.0)), shapely.Point(_map(COLS, ROWS))]
-    cells = ignition_cells(_write(tmp_path / "p.shp", points), rows=ROWS, cols=COLS, georef=GEOREF)
+    cells = ignition_cells(write_vector(tmp_path / "p.shp", points), rows=ROWS, cols=COLS, georef=GEOREF)
     # (3.2, 4.7) is in row 4, col 3; the north-west corner in the first cell; the south-east corner, on the
     # landscape's far edges, in the last one.
     assert _cells(cells) == {(4, 3), (0, 0), (ROWS - 1, COLS - 1)}
@@ -69,7 +60,8 @@ def test_points_ignite_their_cell(tmp_path: Path) -> None:
 def test_a_line_ignites_every_cell_it_touches(tmp_path: Path) -> None:
     across = shapely.LineString([_map(2.5, 5.5), _map(7.5, 5.5)])
     diagonal = shapely.LineString([_map(11, 1), _map(14, 4)])  # through the grid vertices (11,1) ... (14,4)
-    cells = ignition_cells(_write(tmp_path / "l.geojson", [across, diagonal]), rows=ROWS, cols=COLS, georef=GEOREF)
+    path = write_vector(tmp_path / "l.geojson", [across, diagonal])
+    cells = ignition_cells(path, rows=ROWS, cols=COLS, georef=GEOREF)
     expected = {(5, c) for c in range(2, 8)}
     # The diagonal's squares are (r, 10 + r) for r = 1..3, and every vertex (11 + k, 1 + k) adds the four
     # squares around it: all (r, c) with r in 0..4, c - 10 - r in -1..1, c in 10..14.
@@ -79,7 +71,7 @@ def test_a_line_ignites_every_cell_it_touches(tmp_path: Path) -> None:
 
 def test_polygon_centres_or_touched_cells(tmp_path: Path) -> None:
     square = shapely.box(*_map(3.2, 6.8), *_map(6.8, 2.2))  # cols 3.2..6.8, rows 2.2..6.8
-    path = _write(tmp_path / "poly.shp", [square])
+    path = write_vector(tmp_path / "poly.shp", [square])
     centres = ignition_cells(path, rows=ROWS, cols=COLS, georef=GEOREF)
     touched = ignition_cells(path, rows=ROWS, cols=COLS, georef=GEOREF, polygon_cells=PolygonCells.TOUCHED)
     # Centres at col + 0.5 in 3.5..6.5 and row + 0.5 in 2.5..6.5 are inside; the touched squares reach the
@@ -87,20 +79,20 @@ def test_polygon_centres_or_touched_cells(tmp_path: Path) -> None:
     assert _cells(centres) == {(r, c) for r in range(2, 7) for c in range(3, 7)}
     assert _cells(touched) == {(r, c) for r in range(2, 7) for c in range(3, 7)}
     shifted = shapely.box(*_map(3.7, 6.8), *_map(6.8, 2.2))
-    centres = ignition_cells(_write(tmp_path / "p2.shp", [shifted]), rows=ROWS, cols=COLS, georef=GEOREF)
+    centres = ignition_cells(write_vector(tmp_path / "p2.shp", [shifted]), rows=ROWS, cols=COLS, georef=GEOREF)
     assert _cells(centres) == {(r, c) for r in range(2, 7) for c in range(4, 7)}  # col 3's centre 3.5 < 3.7
 
 
 def test_a_tiny_polygon_ignites_its_cell(tmp_path: Path) -> None:
     tiny = shapely.box(*_map(8.1, 9.3), *_map(8.3, 9.1))
-    cells = ignition_cells(_write(tmp_path / "tiny.shp", [tiny]), rows=ROWS, cols=COLS, georef=GEOREF)
+    cells = ignition_cells(write_vector(tmp_path / "tiny.shp", [tiny]), rows=ROWS, cols=COLS, georef=GEOREF)
     assert _cells(cells) == {(9, 8)}
 
 
 def test_multi_geometries_and_mixed_types_in_geojson(tmp_path: Path) -> None:
     multi = shapely.MultiPoint([_map(1.5, 1.5), _map(2.5, 18.5)])
     line = shapely.LineString([_map(20.5, 10.5), _map(20.5, 12.5)])
-    cells = ignition_cells(_write(tmp_path / "m.geojson", [multi, line]), rows=ROWS, cols=COLS, georef=GEOREF)
+    cells = ignition_cells(write_vector(tmp_path / "m.geojson", [multi, line]), rows=ROWS, cols=COLS, georef=GEOREF)
     assert _cells(cells) == {(1, 1), (18, 2), (10, 20), (11, 20), (12, 20)}
 
 
@@ -110,13 +102,13 @@ def test_another_crs_is_reprojected(tmp_path: Path) -> None:
     to_lonlat = pyproj.Transformer.from_crs(5070, 4326, always_xy=True)
     wanted = [(3, 4), (17, 25), (0, 29)]
     points = [shapely.Point(to_lonlat.transform(*_map(c + 0.5, r + 0.5))) for r, c in wanted]
-    path = _write(tmp_path / "ll.geojson", points, crs="EPSG:4326")
+    path = write_vector(tmp_path / "ll.geojson", points, crs="EPSG:4326")
     cells = ignition_cells(path, rows=ROWS, cols=COLS, georef=GEOREF)
     assert _cells(cells) == set(wanted)
 
 
 def test_a_missing_prj_is_refused(tmp_path: Path) -> None:
-    path = _write(tmp_path / "noprj.shp", [shapely.Point(_map(1, 1))])
+    path = write_vector(tmp_path / "noprj.shp", [shapely.Point(_map(1, 1))])
     path.with_suffix(".prj").unlink()
     with pytest.raises(DataFileError, match=r"noprj\.shp: the file has no coordinate reference system .*\.prj"):
         ignition_cells(path, rows=ROWS, cols=COLS, georef=GEOREF)
@@ -124,18 +116,18 @@ def test_a_missing_prj_is_refused(tmp_path: Path) -> None:
 
 def test_an_ignition_outside_names_the_file_and_feature(tmp_path: Path) -> None:
     inside, outside = shapely.Point(_map(1, 1)), shapely.Point(_map(COLS + 3, 1))
-    path = _write(tmp_path / "out.shp", [inside, outside])
+    path = write_vector(tmp_path / "out.shp", [inside, outside])
     with pytest.raises(DataFileError, match=r"out\.shp: feature 1 lies outside the landscape: .*x 500330\.00"):
         ignition_cells(path, rows=ROWS, cols=COLS, georef=GEOREF)
     partly = shapely.LineString([_map(1, 1), _map(1, ROWS + 1)])
     with pytest.raises(DataFileError, match=r"feature 0 lies outside the landscape"):
-        ignition_cells(_write(tmp_path / "partly.shp", [partly]), rows=ROWS, cols=COLS, georef=GEOREF)
+        ignition_cells(write_vector(tmp_path / "partly.shp", [partly]), rows=ROWS, cols=COLS, georef=GEOREF)
 
 
 def test_bad_files_and_grids(tmp_path: Path) -> None:
     with pytest.raises(DataFileError, match=r"none\.shp: cannot read the vector file"):
         ignition_cells(tmp_path / "none.shp", rows=ROWS, cols=COLS, georef=GEOREF)
-    path = _write(tmp_path / "ok.shp", [shapely.Point(_map(1, 1))])
+    path = write_vector(tmp_path / "ok.shp", [shapely.Point(_map(1, 1))])
     rotated = GeoReference((CELL, 1.0, X0, 0.0, -CELL, Y0), GEOREF.crs_wkt)
     with pytest.raises(InvalidInputError, match="expected a north-up grid"):
         ignition_cells(path, rows=ROWS, cols=COLS, georef=rotated)
@@ -143,7 +135,7 @@ def test_bad_files_and_grids(tmp_path: Path) -> None:
         ignition_cells(path, rows=ROWS, cols=COLS, georef=GeoReference(GEOREF.transform, None))
     bowtie = shapely.Polygon([_map(1, 1), _map(3, 3), _map(3, 1), _map(1, 3)])
     with pytest.raises(DataFileError, match=r"bow\.shp: feature 0: invalid geometry \(Self-intersection"):
-        ignition_cells(_write(tmp_path / "bow.shp", [bowtie]), rows=ROWS, cols=COLS, georef=GEOREF)
+        ignition_cells(write_vector(tmp_path / "bow.shp", [bowtie]), rows=ROWS, cols=COLS, georef=GEOREF)
 
 
 @pytest.mark.skipif(not FLATLAND.is_dir(), reason=f"no farsite-flatland under {DATA} (set FIREDEVS_SHARED_DATA)")
@@ -190,7 +182,7 @@ BARRIER_LINES = {
 def _barrier(tmp_path: Path, line: tuple) -> tuple[np.ndarray, object]:
     grid_line = shapely.LineString(line)
     map_line = shapely.LineString([_map(*p) for p in line])
-    path = _write(tmp_path / "barrier.shp", [map_line])
+    path = write_vector(tmp_path / "barrier.shp", [map_line])
     mask = barrier_mask(path, rows=BARRIER_ROWS, cols=BARRIER_COLS, georef=GEOREF)
     return mask, grid_line
 
@@ -288,14 +280,15 @@ def test_move_path_cells_against_shapely() -> None:
 def test_barrier_polygons_fill_and_clip(tmp_path: Path) -> None:
     ring = shapely.box(*_map(2.5, 6.5), *_map(5.5, 3.5))
     crossing_edge = shapely.LineString([_map(10.5, -5.0), _map(10.5, 2.5)])  # starts north of the map
-    mask = barrier_mask(_write(tmp_path / "b.geojson", [ring, crossing_edge]), rows=ROWS, cols=COLS, georef=GEOREF)
+    path = write_vector(tmp_path / "b.geojson", [ring, crossing_edge])
+    mask = barrier_mask(path, rows=ROWS, cols=COLS, georef=GEOREF)
     expected = np.zeros((ROWS, COLS), dtype=bool)
     expected[3:7, 2:6] = True  # the polygon's squares, interior included
     expected[0:3, 10] = True  # the part of the line inside the map
     np.testing.assert_array_equal(mask, expected)
     outside = shapely.LineString([_map(-5, -5), _map(-1, -9)])
     with pytest.raises(DataFileError, match=r"far\.shp: feature 0 lies outside the landscape"):
-        barrier_mask(_write(tmp_path / "far.shp", [outside]), rows=ROWS, cols=COLS, georef=GEOREF)
+        barrier_mask(write_vector(tmp_path / "far.shp", [outside]), rows=ROWS, cols=COLS, georef=GEOREF)
 
 
 def test_long_barrier_tiles_agree_with_every_cell_tested(tmp_path: Path) -> None:
@@ -303,7 +296,7 @@ def test_long_barrier_tiles_agree_with_every_cell_tested(tmp_path: Path) -> None
     rows, cols = 300, 260
     line = shapely.LineString([(0.0, 3.3), (97.0, 150.0), (260.0, 299.9), (10.0, 290.0)])
     map_line = shapely.LineString([_map(*p) for p in shapely.get_coordinates(line)])
-    mask = barrier_mask(_write(tmp_path / "long.shp", [map_line]), rows=rows, cols=cols, georef=GEOREF)
+    mask = barrier_mask(write_vector(tmp_path / "long.shp", [map_line]), rows=rows, cols=cols, georef=GEOREF)
     row_index, col_index = np.mgrid[0:rows, 0:cols]
     every = shapely.intersects(line, shapely.box(col_index, row_index, col_index + 1, row_index + 1))
     np.testing.assert_array_equal(mask, every)
