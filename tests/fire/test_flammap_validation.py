@@ -2,19 +2,17 @@
 
 FlamMap's rasters are an oracle that shares none of our code: FlamMap (FARSITE's C++ lineage) computed them
 from an LCP file.  The comparison itself is `benchmarks.flammap_validation` (the same numbers the README
-quotes).  The data live in the shared reference folder: `<repo>/../shared/data` or $FIREDEVS_SHARED_DATA.
+quotes).  The data live in the shared reference folder (tests/gis/rasters.py's `find_shared_data`).
 """
 
 import numpy as np
 import pytest
 
 from benchmarks import flammap_validation as validation
+from tests.gis.rasters import NO_SHARED_DATA, find_shared_data
 
-DATA = validation.default_data_dir()
-pytestmark = pytest.mark.skipif(
-    not (DATA / validation.LANDSCAPE).is_dir(),
-    reason=f"no {validation.LANDSCAPE} under {DATA} (set FIREDEVS_SHARED_DATA to the shared reference data)",
-)
+LANDSCAPE = find_shared_data(validation.LANDSCAPE)
+pytestmark = pytest.mark.skipif(LANDSCAPE is None, reason=f"reference data {validation.LANDSCAPE} {NO_SHARED_DATA}")
 
 # FlamMap's rates differ from ours by at most 5.4e-5, systematically for each (fuel model, slope), and
 # test_residual_is_farsite_constants shows it is FARSITE's rounded constants; 1e-4 bounds that with room
@@ -29,7 +27,7 @@ DIRECTION_TOL_DEG = 1e-4
 
 @pytest.fixture(scope="module")
 def layers() -> validation.Layers:
-    return validation.read_layers(DATA)
+    return validation.read_layers(LANDSCAPE.parent)
 
 
 @pytest.fixture(scope="module")

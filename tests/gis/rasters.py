@@ -43,16 +43,27 @@ def write_layers(
     }
 
 
-def shared_data(*parts: str) -> Path:
-    """A file of the project's reference data (env FIREDEVS_SHARED_DATA, else shared/data beside the
-    repository or an ancestor of it); the test is skipped, saying why, when it is not there."""
+def find_shared_data(*parts: str) -> Path | None:
+    """A file or folder of the project's reference data (env FIREDEVS_SHARED_DATA, else shared/data beside
+    the repository or an ancestor of it: a worktree sits deeper than the main checkout), None when it is not
+    there. For a module's skip mark; inside a test, `shared_data` skips by itself."""
     root = Path(__file__).resolve().parents[2]
     candidates = [Path(os.environ["FIREDEVS_SHARED_DATA"])] if "FIREDEVS_SHARED_DATA" in os.environ else []
     candidates += [parent / "shared" / "data" for parent in root.parents]
-    for candidate in candidates:
-        if (candidate / Path(*parts)).exists():
-            return candidate / Path(*parts)
-    pytest.skip(f"reference data {'/'.join(parts)} not found (set FIREDEVS_SHARED_DATA to the shared/data folder)")
+    return next((candidate / Path(*parts) for candidate in candidates if (candidate / Path(*parts)).exists()), None)
+
+
+#: Why a test needing reference data that is not there is skipped.
+NO_SHARED_DATA = "not found (set FIREDEVS_SHARED_DATA to the shared/data folder)"
+
+
+def shared_data(*parts: str) -> Path:
+    """A file of the project's reference data (`find_shared_data`); the test is skipped, saying why, when it
+    is not there."""
+    found = find_shared_data(*parts)
+    if found is None:
+        pytest.skip(f"reference data {'/'.join(parts)} {NO_SHARED_DATA}")
+    return found
 
 
 def flatland_lcp() -> Path:

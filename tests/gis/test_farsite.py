@@ -6,7 +6,6 @@ The expected values are written by hand from the files' text and the definitions
 
 from __future__ import annotations
 
-import os
 from datetime import datetime
 from pathlib import Path
 
@@ -19,12 +18,11 @@ from firedevs.errors import DataFileError
 from firedevs.fire import WindHeight
 from firedevs.gis.farsite import FarsiteFeature, FarsiteProject, RawsUnits, read_farsite_input, read_raws
 
-REPO = Path(__file__).resolve().parents[2]
-DATA = Path(os.environ.get("FIREDEVS_SHARED_DATA", REPO.parent / "shared" / "data"))
-FLATLAND = DATA / "farsite-flatland" / "inputs"
-needs_flatland = pytest.mark.skipif(
-    not FLATLAND.is_dir(), reason=f"no farsite-flatland under {DATA} (set FIREDEVS_SHARED_DATA to the shared data)"
-)
+from .rasters import NO_SHARED_DATA, find_shared_data
+
+FLATLAND_RUNS = find_shared_data("farsite-flatland")  # the project's inputs and FARSITE's outputs
+FLATLAND = FLATLAND_RUNS / "inputs" if FLATLAND_RUNS else None
+needs_flatland = pytest.mark.skipif(FLATLAND is None, reason=f"reference data farsite-flatland {NO_SHARED_DATA}")
 
 # Exact by the definitions of the mile and the hour; rel 1e-12 allows only the float rounding of the product.
 MPS_3_MPH = 1.34112
@@ -63,7 +61,7 @@ def test_fahrenheit_to_celsius_fixed_points() -> None:
 
 
 @needs_flatland
-@pytest.mark.parametrize("path", sorted(FLATLAND.glob("*.input")), ids=lambda p: p.name)
+@pytest.mark.parametrize("path", sorted(FLATLAND.glob("*.input")) if FLATLAND else [], ids=lambda p: p.name)
 def test_every_flatland_input_reads(path: Path) -> None:
     project = read_farsite_input(path)
     assert project.start == datetime(2013, 4, 26, 12, 0)
@@ -345,7 +343,7 @@ def test_farsite_head_slows_through_the_afternoon_under_constant_weather() -> No
         for r in weather.records
     )
     run = "flatland_centerIgnit_3mph0deg7hr_RAWS"
-    with rasterio.open(DATA / "farsite-flatland" / "outputs" / run / f"{run}_ArrivalTime.asc") as grid:
+    with rasterio.open(FLATLAND_RUNS / "outputs" / run / f"{run}_ArrivalTime.asc") as grid:
         arrival_min = grid.read(1)
         cell_m = grid.transform.a
     ignited = np.argwhere(arrival_min == 0)

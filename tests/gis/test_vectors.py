@@ -8,7 +8,6 @@ which moves' segments meet the barrier line, and a flood fill over the moves dec
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 import numpy as np
@@ -23,11 +22,10 @@ from firedevs.errors import DataFileError, InvalidInputError
 from firedevs.gis import GeoReference
 from firedevs.gis.vectors import PolygonCells, barrier_mask, ignition_cells, move_path_cells
 
+from .rasters import NO_SHARED_DATA, find_shared_data
 from .vector_files import write_vector
 
-REPO = Path(__file__).resolve().parents[2]
-DATA = Path(os.environ.get("FIREDEVS_SHARED_DATA", REPO.parent / "shared" / "data"))
-FLATLAND = DATA / "farsite-flatland"
+FLATLAND = find_shared_data("farsite-flatland")
 
 # A small grid in CONUS Albers (EPSG:5070): 10 m cells, the north-west corner at (500000, 2000000).
 CELL = 10.0
@@ -138,7 +136,7 @@ def test_bad_files_and_grids(tmp_path: Path) -> None:
         ignition_cells(write_vector(tmp_path / "bow.shp", [bowtie]), rows=ROWS, cols=COLS, georef=GEOREF)
 
 
-@pytest.mark.skipif(not FLATLAND.is_dir(), reason=f"no farsite-flatland under {DATA} (set FIREDEVS_SHARED_DATA)")
+@pytest.mark.skipif(FLATLAND is None, reason=f"reference data farsite-flatland {NO_SHARED_DATA}")
 def test_farsite_flatland_ignition_polygon() -> None:
     """FARSITE's flatland ignition is a polygon: its arrival grid has time 0 on exactly the cells it touches."""
     with rasterio.open(FLATLAND / "inputs" / "flatland.lcp") as lcp:
