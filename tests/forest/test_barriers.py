@@ -45,6 +45,7 @@ from ..gis.vector_files import write_vector
 from . import farsite_projects
 from .oracle import arrival_times
 from .oracle_checks import RTOL  # the forms against the oracle: the same delays summed in another order
+from .scenario_files import landscape_keys
 
 # Lines across the grid in grid space (col, row), from the north-west towards the south-east: through the grid's
 # vertices (a supercover of whole diagonal squares) and a hair off them (cells meeting the line at corners).
@@ -82,11 +83,7 @@ def _scenario_file(tmp_path: Path, side: int, line: tuple, neighbourhood: Neighb
 name = "barrier"
 
 [landscape]
-fuel = "fuel.tif"
-slope = "slope.tif"
-slope_units = "degrees"
-aspect = "aspect.tif"
-
+{landscape_keys()}
 [moisture]
 dead_1h = 0.06
 dead_10h = 0.07

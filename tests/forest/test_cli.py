@@ -23,6 +23,7 @@ from firedevs.forest.worker import FormRun
 
 from ..gis.rasters import TRANSFORM, flatland_lcp, landfire, write_layers, write_tif
 from . import farsite_projects
+from .scenario_files import edited, on_the_map
 
 # 20 x 20 cells: two ignitions at different times, a wind change mid-fire, a nonflammable wall.
 TINY = """\
@@ -344,32 +345,6 @@ def test_closed_stdout_is_no_traceback() -> None:
 # Each case breaks one file or key of a valid landscape scenario and runs `firedevs run scenario.toml --out
 # DIR` in its own process: exit status 2, a message naming the file and the problem, and no output.
 
-LANDSCAPE = """\
-name = "on-the-map"
-
-[landscape]
-fuel = "fuel.tif"
-slope = "slope.tif"
-slope_units = "degrees"
-aspect = "aspect.tif"
-
-[moisture]
-dead_1h = 0.06
-dead_10h = 0.07
-dead_100h = 0.08
-live_herb = 0.6
-live_woody = 0.9
-
-[[weather]]
-time_s = 0.0
-wind_speed_mps = 2.0
-wind_from_deg = 270.0
-
-[[ignition]]
-x = 651075.0
-y = 4511640.0
-time_s = 0.0
-"""
 LAYER_SHAPE = (4, 5)
 
 
@@ -378,7 +353,7 @@ def _landscape_dir(tmp_path: Path) -> Path:
     directory.mkdir()
     write_layers(directory, np.full(LAYER_SHAPE, 102, np.int16), np.full(LAYER_SHAPE, 12.0, np.float32),
                  np.full(LAYER_SHAPE, 90, np.int16))  # fmt: skip
-    (directory / "scenario.toml").write_text(LANDSCAPE)
+    (directory / "scenario.toml").write_text(on_the_map())
     return directory
 
 
@@ -408,9 +383,7 @@ def _truncate(name: str):
 
 def _edit_toml(old: str, new: str):
     def breaks(directory: Path) -> None:
-        text = (directory / "scenario.toml").read_text()
-        assert text.count(old) == 1, old
-        (directory / "scenario.toml").write_text(text.replace(old, new))
+        edited(directory / "scenario.toml", old, new)
 
     return breaks
 
@@ -466,8 +439,7 @@ def test_run_truncated_lcp(tmp_path: Path) -> None:
     cut = tmp_path / "cut.lcp"
     cut.write_bytes(flatland_lcp().read_bytes()[:60_000])
     scenario = tmp_path / "scenario.toml"
-    scenario.write_text(LANDSCAPE.replace('fuel = "fuel.tif"\nslope = "slope.tif"\nslope_units = "degrees"\n'
-                                          'aspect = "aspect.tif"', 'lcp = "cut.lcp"'))  # fmt: skip
+    scenario.write_text(on_the_map('lcp = "cut.lcp"\n'))
     done = _run_cli(scenario, tmp_path / "out")
     assert done.returncode == 2 and re.search(r"LCP .*'.*cut\.lcp'.*cannot read", done.stderr), done.stderr
     assert not (tmp_path / "out").exists()
@@ -478,9 +450,8 @@ def test_run_landfire_slope_in_the_wrong_units(tmp_path: Path) -> None:
     names = {"fuel": "LC22_F40_230", "slope": "LC20_SlpP_220", "aspect": "LC20_Asp_220"}
     table = "\n".join(f'{key} = "{landfire(name)}"' for key, name in names.items())
     scenario = tmp_path / "scenario.toml"
-    scenario.write_text(LANDSCAPE.replace('fuel = "fuel.tif"\nslope = "slope.tif"\nslope_units = "degrees"\n'
-                                          'aspect = "aspect.tif"', f'{table}\nslope_units = "degrees"')
-                        .replace("x = 651075.0\ny = 4511640.0", "row = 300\ncol = 300"))  # fmt: skip
+    scenario.write_text(on_the_map(f'{table}\nslope_units = "degrees"\n').replace("x = 651075.0\ny = 4511640.0",
+                                                                                "row = 300\ncol = 300"))  # fmt: skip
     done = _run_cli(scenario, tmp_path / "out")
     assert done.returncode == 2, done.stderr
     assert re.search(r"slope layer '.*LC20_SlpP_220.tif': .* outside \[0, 90\) degrees \(values from 90 to 109\)",

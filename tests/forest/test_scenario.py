@@ -26,63 +26,7 @@ from firedevs.forest.scenario import (
     scenario_to_toml,
 )
 from firedevs.forest.run import simulate
-
-# A valid 20 x 20 scenario; each bad case below changes one line of it.
-VALID = """\
-name = "tiny"
-
-[grid]
-rows = 20
-cols = 20
-cell_size_m = 2.0
-
-[fuel]
-model = 1
-
-[moisture]
-dead_1h = 0.03
-dead_10h = 0.04
-dead_100h = 0.05
-live_herb = 0.7
-live_woody = 1.0
-
-[terrain]
-slope_deg = 10.0
-aspect_deg = 45.0
-
-[[weather]]
-time_s = 0.0
-wind_speed_mps = 1.0
-wind_from_deg = 0.0
-
-[[weather]]
-time_s = 100.0
-wind_speed_mps = 2.0
-wind_from_deg = 90.0
-
-[[weather]]
-time_s = 200.0
-wind_speed_mps = 0.5
-wind_from_deg = 270.0
-
-[[ignition]]
-row = 10
-col = 10
-time_s = 0.0
-
-[[ignition]]
-row = 3
-col = 4
-time_s = 50.0
-
-[nonflammable]
-cells = [[0, 0], [5, 5]]
-
-[run]
-until_s = 1000.0
-report_times_s = [100.0, 500.0]
-length_to_breadth = 1.5
-"""
+from tests.forest.scenario_files import VALID  # each bad case below changes one line of it
 
 
 def write(tmp_path: Path, text: str) -> Path:

@@ -24,40 +24,14 @@ from firedevs.forest.scenario import (
 from firedevs.gis import Landscape, SlopeUnits, read_geotiff_landscape
 
 from ..gis.rasters import CELL_M, flatland_lcp, write_layers, write_tif
+from .scenario_files import VALID, edited, landscape_keys, on_the_map
 
 # 4 rows x 5 cols of 30 m; (1, 3) is water (98) and (3, 0) has no data.
 FUEL = np.array([[1, 1, 2, 2, 2], [1, 1, 2, 98, 2], [101, 101, 102, 102, 102], [-9999, 101, 102, 102, 102]],
                 dtype=np.int16)  # fmt: skip
 
-LANDSCAPE_SCENARIO = """\
-name = "on-the-map"
-
-[landscape]
-fuel = "layers/fuel.tif"
-slope = "layers/slope.tif"
-slope_units = "degrees"
-aspect = "layers/aspect.tif"
-
-[moisture]
-dead_1h = 0.06
-dead_10h = 0.07
-dead_100h = 0.08
-live_herb = 0.6
-live_woody = 0.9
-
-[[weather]]
-time_s = 0.0
-wind_speed_mps = 2.0
-wind_from_deg = 270.0
-
-[[ignition]]
-x = 651075.0
-y = 4511640.0
-time_s = 0.0
-
-[run]
-report_times_s = [60.0]
-"""
+REPORT_AT_60_S = "\n[run]\nreport_times_s = [60.0]\n"
+LANDSCAPE_SCENARIO = on_the_map(landscape_keys("layers/"), run=REPORT_AT_60_S)
 
 
 @pytest.fixture
@@ -69,13 +43,6 @@ def scenario_file(tmp_path: Path) -> Path:
     write_tif(layers / "aspect.tif", np.full(FUEL.shape, 90, np.int16))
     path = tmp_path / "scenario.toml"
     path.write_text(LANDSCAPE_SCENARIO)
-    return path
-
-
-def edited(path: Path, old: str, new: str) -> Path:
-    text = path.read_text()
-    assert text.count(old) == 1, old
-    path.write_text(text.replace(old, new))
     return path
 
 
@@ -92,8 +59,7 @@ def test_landscape_gives_the_grid(scenario_file: Path, tmp_path: Path, monkeypat
 
 def test_lcp_landscape(tmp_path: Path) -> None:
     lcp = flatland_lcp()
-    text = LANDSCAPE_SCENARIO.replace('fuel = "layers/fuel.tif"\nslope = "layers/slope.tif"\nslope_units = '
-                                      '"degrees"\naspect = "layers/aspect.tif"', f'lcp = "{lcp}"')  # fmt: skip
+    text = on_the_map(f'lcp = "{lcp}"\n', run=REPORT_AT_60_S)
     # Flatland's grid starts at x 20000, y 23000 (its header), 30 m cells: (20045, 22955) is row 1, col 1.
     text = text.replace("x = 651075.0\ny = 4511640.0", "x = 20045.0\ny = 22955.0")
     path = tmp_path / "lcp.toml"
@@ -177,8 +143,6 @@ def test_bad_landscape_scenario_names_the_key(scenario_file: Path, old: str, new
 
 
 def test_map_coordinates_need_a_landscape(tmp_path: Path) -> None:
-    from .test_scenario import VALID  # the uniform scenario of the loader's tests
-
     path = tmp_path / "s.toml"
     path.write_text(VALID.replace("row = 10\ncol = 10", "x = 10.0\ny = 10.0"))
     with pytest.raises(ScenarioError, match=r"\[\[ignition\]\] 1: x and y are map coordinates and need a \["):
