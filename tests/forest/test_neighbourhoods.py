@@ -25,12 +25,13 @@ import pytest
 from hypothesis import HealthCheck, Phase, given, settings
 from hypothesis import strategies as st
 
-from benchmarks import orientation
-from firedevs.fire import Neighbourhood, surface_fire
+from benchmarks import farsite_flatland, orientation
+from firedevs.fire import DeadMoistureModel, Neighbourhood, surface_fire
 from firedevs.forest.result import CellPhase, burning_phase
 from firedevs.forest.run import burning_phases, simulate
 from firedevs.forest.scenario import Form, Ignition, Scenario
 from tests.forest import landscapes
+from tests.forest.flatland import FLATLAND, assert_meets_the_goal, needs_flatland
 from tests.forest.form_checks import assert_same_fire
 from tests.forest.heterogeneous import heterogeneous_scenarios, patchwork_scenario
 from tests.forest.landscapes import on_landscape, weather_entries
@@ -192,27 +193,16 @@ def test_orientation_errors_by_hand_for_8_neighbours() -> None:
 # --- FARSITE's flatland runs per neighbourhood -----------------------------------------------------------------------
 
 
+@needs_flatland
 @pytest.mark.parametrize("neighbourhood", LARGER, ids=lambda n: f"K{int(n)}")
 def test_farsite_flatland_per_neighbourhood(neighbourhood: Neighbourhood) -> None:
-    """The README's table for 16 and 24 neighbours, every parameter from the projects' files: Sorensen >= 0.95
-    every hour on all four runs (the goal), and not trivially perfect (<= 0.995, a mean difference that is not 0).
+    """The README's table for 16 and 24 neighbours, every parameter from the projects' files: the goal met every
+    hour on all four runs, and not trivially (tests/forest/flatland.py's bounds, the 8-neighbourhood's).
     On this uniform landscape 24 must give 16's fire (tests/forest/test_oracle.py)."""
-    from benchmarks import farsite_flatland
-
-    flatland = farsite_flatland.shared_data() / "farsite-flatland"
-    if not flatland.is_dir():
-        pytest.skip(f"no farsite-flatland under {flatland.parent} (set FIREDEVS_SHARED_DATA to the shared data)")
-    from firedevs.fire import DeadMoistureModel
-
-    runs = farsite_flatland.compare_all(flatland, DeadMoistureModel.FARSITE_NELSON_2000, neighbourhood)
-    assert len(runs) == 4
-    for run in runs:
-        assert [hour.time_s for hour in run.hours] == [3600.0 * h for h in range(1, 7)]
-        for hour in run.hours:
-            assert 0.95 <= hour.sorensen <= 0.995, (run.label, hour)
-            assert -10.0 <= hour.mean_difference_min <= 10.0 and hour.mean_difference_min != 0.0, (run.label, hour)
+    runs = farsite_flatland.compare_all(FLATLAND, DeadMoistureModel.FARSITE_NELSON_2000, neighbourhood)
+    assert_meets_the_goal(runs)
     if neighbourhood is Neighbourhood.SQUARE_24:
-        sixteen = farsite_flatland.compare_run(flatland, *farsite_flatland.RUNS[1],
+        sixteen = farsite_flatland.compare_run(FLATLAND, *farsite_flatland.RUNS[1],
                                                DeadMoistureModel.FARSITE_NELSON_2000, Neighbourhood.KNIGHT_16)  # fmt: skip
         # Equal up to the order of additions (tests/forest/oracle_checks.py's RTOL).
         np.testing.assert_allclose(runs[1].arrival_s, sixteen.arrival_s, rtol=1e-9)
