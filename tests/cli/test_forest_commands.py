@@ -21,9 +21,10 @@ from firedevs.errors import ScenarioError
 from firedevs.forest.scenario import BUILTIN_SCENARIOS, Form, Grid, load_scenario
 from firedevs.forest.worker import FormRun
 
-from ..gis.rasters import TRANSFORM, flatland_lcp, landfire, write_layers, write_tif
-from . import farsite_projects
-from .scenario_files import edited, on_the_map
+from tests.forest import farsite_projects
+from tests.forest.oracle import arrival_times
+from tests.forest.scenario_files import edited, on_the_map
+from tests.gis.rasters import TRANSFORM, flatland_lcp, landfire, write_layers, write_tif
 
 # 20 x 20 cells: two ignitions at different times, a wind change mid-fire, a nonflammable wall.
 TINY = """\
@@ -543,8 +544,6 @@ def test_run_and_compare_with_a_larger_neighbourhood(tiny: Path, tmp_path: Path,
                                                      capsys: pytest.CaptureFixture[str]) -> None:  # fmt: skip
     """`run --neighbourhood K` simulates K (its scenario.toml says so, and its arrival times are the oracle's on K
     moves, not the 8-neighbourhood's); `compare --neighbourhood K` finds both forms identical."""
-    from .oracle import arrival_times
-
     out = tmp_path / "out"
     assert main(["run", str(tiny), "--neighbourhood", str(count), "--out", str(out), "--quiet"]) == 0
     assert f"20 x 20 cells of 1 m, {count} neighbours" in capsys.readouterr().out  # the table says so too

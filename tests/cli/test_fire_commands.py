@@ -8,7 +8,7 @@ import pytest
 from firedevs.cli import main
 from firedevs.fire import FUEL_MODELS, FuelMoisture
 
-from .behave_reference import behave_surface_fire
+from tests.fire.behave_reference import behave_surface_fire
 
 PAPER = ["rothermel", "--fuel", "1", "--m1h", "0.03", "--wind", "1.0", "--wind-from", "0", "--slope", "16.7", "--aspect", "0"]
 
