@@ -32,3 +32,8 @@ def test_angle_and_slope_round_trips() -> None:
     np.testing.assert_allclose(units.slope_degrees_to_percent(45.0), 100.0, rtol=1e-13)
     np.testing.assert_allclose(units.slope_percent_to_degrees(units.slope_degrees_to_percent(values)), values, rtol=1e-12, atol=1e-12)
     np.testing.assert_allclose(units.percent_to_fraction(units.fraction_to_percent(0.03)), 0.03, rtol=1e-15)
+
+
+def test_fahrenheit_to_celsius_fixed_points() -> None:
+    # The freezing and boiling points of water and the crossing at -40 are the scales' definitions.
+    np.testing.assert_allclose(units.fahrenheit_to_celsius([32.0, 212.0, -40.0]), [0.0, 100.0, -40.0], atol=1e-12)

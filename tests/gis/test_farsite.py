@@ -52,11 +52,6 @@ def _project(
     return read_farsite_input(path)
 
 
-def test_fahrenheit_to_celsius_fixed_points() -> None:
-    # The freezing and boiling points of water and the crossing at -40 are the scales' definitions.
-    np.testing.assert_allclose(units.fahrenheit_to_celsius([32.0, 212.0, -40.0]), [0.0, 100.0, -40.0], atol=1e-12)
-
-
 # --- The real FARSITE flatland project ---------------------------------------------------------------------
 
 
