@@ -43,4 +43,5 @@ def test_peers_run_the_same_fire_end_to_end() -> None:
     devs = [systems[name] for name in ("firedevs_atomic", "firedevs_coupled", "xdevs")]
     assert [system["burned_cells"] for system in devs] == [36, 36, 36]
     assert devs[0]["arrival_sum_s"] > 0.0
+    # The same 36 arrival times, each a sum of delays the simulators may add in another order: a few ulps apart.
     assert all(system["arrival_sum_s"] == pytest.approx(devs[0]["arrival_sum_s"], rel=1e-12) for system in devs)

@@ -104,7 +104,7 @@ def test_wind_height_agrees_with_behave(code: int, height: str, behave_mode: str
     theirs = behave_surface_fire(FUEL_MODELS[code], MOISTURE, wind, 30.0, 12.0, 150.0, wind_mode=behave_mode)
     assert ours["midflame_wind_mps"] == pytest.approx(theirs.midflame_mps, rel=RTOL)
     assert ours["ros_max_mps"] == pytest.approx(theirs.ros_max_mps, rel=RTOL)
-    assert ours["direction_deg"] == pytest.approx(theirs.direction_deg, abs=0.36)
+    assert ours["direction_deg"] == pytest.approx(theirs.direction_deg, abs=0.36)  # 0.1 % of a full turn, as RTOL
 
 
 @pytest.mark.parametrize("code", CODES)
@@ -149,7 +149,8 @@ def test_herb_transfer(code: int, capsys) -> None:
     default = _report(capsys, code, 2.0)
     assert default == _report(capsys, code, 2.0, "--herb-transfer", "scott-burgan-2005")
     assert default["ros_max_mps"] != pytest.approx(theirs.ros_max_mps, rel=1e-6)
-    assert default["ros_max_mps"] == pytest.approx(theirs.ros_max_mps, rel=2e-2)
+    # Measured 0.007 to 0.041 % apart on these four models; 0.2 % still catches a transfer line off by more.
+    assert default["ros_max_mps"] == pytest.approx(theirs.ros_max_mps, rel=2e-3)
 
 
 def test_table_shows_midflame_wind_and_limit(capsys) -> None:

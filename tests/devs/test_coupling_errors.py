@@ -98,6 +98,7 @@ def test_subtype_is_accepted() -> None:
     src, sink = BoolSource("src"), Recorder("sink")
     top.add_components(src, sink)
     top.connect(src, "out", sink, "in")  # bool is an int
+    assert [(c.kind, c.src.name, c.dst.name) for c in top.couplings()] == [(CouplingKind.IC, "src", "sink")]
 
 
 def test_duplicate_component_names() -> None:

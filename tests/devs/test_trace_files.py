@@ -266,8 +266,9 @@ def test_a_container_inside_itself_is_written_as_its_repr() -> None:
     assert to_json_value({"loop": loop, "twice": [shared, shared]}) == {"loop": [1, "[1, [...]]"], "twice": [[2], [2]]}
 
 
+# Integers past 2^53 (a conversion through float would round them) and finite floats of any exponent, bounded.
 _JSON_NATIVE = st.recursive(
-    st.none() | st.booleans() | st.integers() | st.floats(allow_nan=False, allow_infinity=False) | st.text(max_size=5),
+    st.none() | st.booleans() | st.integers(-(2**64), 2**64) | st.floats(-1e300, 1e300) | st.text(max_size=5),
     lambda children: st.lists(children, max_size=4) | st.dictionaries(st.text(max_size=5), children, max_size=4),
     max_leaves=20,
 )

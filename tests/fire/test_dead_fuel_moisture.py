@@ -224,6 +224,7 @@ def test_farsite_start_and_one_hour_rule() -> None:
     initial = FuelMoisture(0.03, 0.04, 0.06, 0.7, 1.0)
     history = conditioned(hourly(6, temperature_c=25.0, humidity=0.25, cloud=0.25), initial)
     dead_1h, dead_10h, dead_100h = history.dead_at(0.0)
+    # rel 1e-12 here and below: the same sums and means in another order, float64 rounding only.
     assert (float(dead_1h), float(dead_10h), float(dead_100h)) == pytest.approx((0.032, 0.04, 0.06), rel=1e-12)
     np.testing.assert_allclose(
         history.dead_1h_values, (4 * history.surface_equilibrium_values + history.dead_10h_values) / 5, rtol=1e-12

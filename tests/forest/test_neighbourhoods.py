@@ -185,8 +185,9 @@ def test_orientation_errors_by_hand_for_8_neighbours() -> None:
             return fire.ros_max_mps * (1 - e) / (1 - e * math.cos(math.radians(bearing_deg - head)))
 
         by_hand = b * math.sqrt(2.0) / rate(45.0) + (a - b) / rate(0.0)
-        assert arrival.model_s == pytest.approx(by_hand, rel=1e-12)
+        assert arrival.model_s == pytest.approx(by_hand, rel=1e-12)  # up to 30 delays added in another order
     worst = {k: max(abs(a.relative_error) for a in arrivals if a.neighbourhood == k) for k in (8, 16, 24)}
+    # 24 gives 16's fire up to the order of additions (tests/forest/oracle_checks.py's RTOL).
     assert worst[16] < 0.5 * worst[8] and worst[24] == pytest.approx(worst[16], rel=1e-9)
 
 

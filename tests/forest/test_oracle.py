@@ -329,6 +329,7 @@ def test_weather_entries_with_their_own_moistures(form: Form) -> None:
     arrival = assert_matches_oracle(scenario, form)
     assert_changes_mid_fire(arrival, scenario)
     held = replace(scenario, weather=(WeatherEntry(0.0, 2.0, 300.0),))
+    # Moistures 6 points wetter, then 6 drier, move the rates by far more than the 0.1 % this lets pass.
     assert not np.allclose(arrival, arrival_times(held), rtol=1e-3, equal_nan=True)
 
 
@@ -527,7 +528,7 @@ def test_oracle_head_fire_along_a_knight_s_ray() -> None:
     side = 1.0
     scenario = uniform(23, 13, wind=(2.5, (bearing + 180.0) % 360.0), cell_size_m=side, ignition=(1, 1, 0.0))
     fire = surface_fire(1, MOISTURE, 2.5, (bearing + 180.0) % 360.0, 0.0, 0.0)
-    assert fire.direction_deg == pytest.approx(bearing, abs=1e-9)
+    assert fire.direction_deg == pytest.approx(bearing, abs=1e-9)  # the same angle, up to atan2's rounding
     sixteen = arrival_times(replace(scenario, neighbourhood=16))
     eight = arrival_times(scenario)
     for k in range(1, 11):
@@ -548,6 +549,7 @@ def test_oracle_a_one_cell_barrier_closes_the_knight_s_moves_across_it(count: in
     arrival = arrival_times(scenario)
     assert np.isnan(arrival[7, 8])
     for d_row in (1, -1):
+        # Two delays summed: rounding only.
         assert arrival[7 + d_row, 9] == pytest.approx((1.0 + math.sqrt(2.0)) * side / rate, rel=1e-12)
     for d_row in (2, -2):
         assert arrival[7 + d_row, 8] == pytest.approx(math.sqrt(5.0) * side / rate, rel=1e-12)
