@@ -1,7 +1,7 @@
 """Dead fuel moisture conditioning (`firedevs.fire.dead_fuel_moisture`): the model's own properties against
 published values and physical expectations, and FARSITE's flatland head rates as an independent reference.
 
-The FARSITE outputs live in the shared reference folder: `<repo>/../shared/data` or $FIREDEVS_SHARED_DATA.
+The FARSITE outputs live in the shared reference folder (tests/gis/rasters.py's `shared_data`).
 """
 
 from __future__ import annotations
