@@ -5,7 +5,10 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from firedevs.fire import FuelMoisture, surface_fire
 from firedevs.fire import rothermel as r
+from firedevs.fire.fuel_models import FUEL_MODELS
+from firedevs.fire.moisture import MAX_MOISTURE
 
 sigmas = st.floats(30.0, 4000.0)
 
@@ -64,3 +67,37 @@ def test_live_moisture_of_extinction_is_at_least_the_dead_one() -> None:
         np.array([0.0, 0.5]), np.array([0.0, 1500.0]), 0.2,
     )  # fmt: skip
     assert mx == 0.2
+
+
+@pytest.mark.parametrize("code", [m.code for m in FUEL_MODELS.values() if m.burnable])
+def test_a_fuel_bed_at_its_dead_moisture_of_extinction_does_not_spread(code: int) -> None:
+    """Every dead class at M_x and live fuel too wet to burn: eta_M of eq. 29 is 1 - 2.59 + 5.11 - 3.52 = 0
+    for the dead category, and the live one's M_x is then M_x,dead (Albini 1976: 2.9 W * 0 - 0.226 is
+    below it), so the rate is exactly 0. Catches weighted means summed directly: area weights whose float
+    sum is 1 - 1e-16 left 8 standard models at 1e-18 m/s, a fire that burned the grid over 1e18 s."""
+    mx = FUEL_MODELS[code].moisture_of_extinction_dead
+    fire = surface_fire(code, FuelMoisture(mx, mx, mx, MAX_MOISTURE, MAX_MOISTURE), 5.0, 0.0, 20.0, 180.0)
+    assert fire.ros_max_mps == 0.0
+
+
+def test_weighted_moisture_of_equal_classes_is_exact() -> None:
+    # Weights of a real fuel bed's areas, whose float sum is not exactly 1; the empty class's moisture is ignored.
+    weights = r.area_weights(np.array([1.0 / 3.0, 0.1, 0.0, 0.7 / 3.0]))
+    assert r.weighted_moisture(weights, np.array([0.15, 0.15, 0.9, 0.15])) == 0.15
+    assert r.weighted_moisture(np.zeros(4), np.array([0.1, 0.2, 0.3, 0.4])) == 0.0  # no fuel
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    st.lists(st.floats(0.0, 10.0), min_size=1, max_size=6),
+    st.lists(st.floats(0.0, MAX_MOISTURE), min_size=6, max_size=6),
+)
+def test_weighted_moisture_is_the_weighted_mean(weights: list[float], moisture: list[float]) -> None:
+    # Against np.average, summed another way: each rounds a few ulps; 1e-12 leaves room for weights that
+    # span many orders of magnitude, where the two orders of summation cancel differently.
+    w = np.array(weights)
+    m = np.array(moisture[: len(weights)])
+    if w.sum() == 0.0:
+        assert r.weighted_moisture(w, m) == 0.0
+    else:
+        assert r.weighted_moisture(w, m) == pytest.approx(np.average(m, weights=w), rel=1e-12, abs=1e-15)

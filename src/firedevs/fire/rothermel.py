@@ -48,6 +48,22 @@ def _ratio(numerator: ArrayLike, denominator: ArrayLike) -> Array:
     return np.where(denominator > 0.0, numerator / safe, 0.0)
 
 
+def weighted_moisture(weights: ArrayLike, moisture: ArrayLike) -> Array:
+    """sum_j w_j M_j / sum_j w_j over the last axis, a fraction; 0 where the weights sum to 0.
+
+    Summed as deviations from the moisture of the heaviest class, so that classes of one moisture give
+    that moisture exactly: summed directly, weights whose float sum is 1 - 1e-16 make a fuel bed at
+    exactly its moisture of extinction damp to about 1e-16 instead of 0 (eq. 29), and spread at 1e-18 m/s.
+    """
+    weights = np.asarray(weights, dtype=float)
+    moisture = np.broadcast_to(np.asarray(moisture, dtype=float), np.broadcast_shapes(np.shape(moisture), weights.shape))
+    weights = np.broadcast_to(weights, moisture.shape)
+    heaviest = np.take_along_axis(moisture, np.argmax(weights, axis=-1)[..., None], axis=-1)
+    deviation = np.where(weights > 0.0, moisture - heaviest, 0.0)
+    total = weights.sum(axis=-1)
+    return np.where(total > 0.0, heaviest[..., 0] + _ratio(np.sum(weights * deviation, axis=-1), total), 0.0)
+
+
 # --- Dynamic fuel models ---------------------------------------------------------------------------
 
 
@@ -178,7 +194,7 @@ def live_moisture_of_extinction(
     fine live loads weighted by exp(-138/sigma) and exp(-500/sigma) (Albini 1976, p. 89)."""
     dead_fine = np.asarray(dead_load_lb_ft2) * effective_heating_number(dead_sav_per_ft)
     live_fine = np.asarray(live_load_lb_ft2) * _fine_live_factor(live_sav_per_ft)
-    fine_dead_moisture = _ratio(np.sum(dead_fine * np.asarray(dead_moisture), axis=-1), dead_fine.sum(axis=-1))
+    fine_dead_moisture = weighted_moisture(dead_fine, dead_moisture)
     w = _ratio(dead_fine.sum(axis=-1), live_fine.sum(axis=-1))
     mx_dead = np.asarray(dead_moisture_of_extinction, dtype=float)
     mx_live = 2.9 * w * (1.0 - _ratio(fine_dead_moisture, mx_dead)) - 0.226
@@ -349,7 +365,10 @@ def fuelbed_response(
         load[..., LIVE], np.broadcast_to(sav, areas.shape)[..., LIVE], mx_dead,
     )  # fmt: skip
     mx_category = np.stack(np.broadcast_arrays(mx_dead, mx_live), axis=-1)
-    eta_m = moisture_damping(per_category(moisture_p), mx_category)
+    category_moisture = np.stack(
+        [weighted_moisture(f_dead, moisture_p[..., DEAD]), weighted_moisture(f_live, moisture_p[..., LIVE])], axis=-1
+    )
+    eta_m = moisture_damping(category_moisture, mx_category)
     has_fuel = category_area > 0.0
     eta_s = mineral_damping(np.where(has_fuel, EFFECTIVE_MINERAL_CONTENT, 0.0))
 
