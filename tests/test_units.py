@@ -32,3 +32,21 @@ def test_angle_and_slope_round_trips() -> None:
     np.testing.assert_allclose(units.slope_degrees_to_percent(45.0), 100.0, rtol=1e-13)
     np.testing.assert_allclose(units.slope_percent_to_degrees(units.slope_degrees_to_percent(values)), values, rtol=1e-12, atol=1e-12)
     np.testing.assert_allclose(units.percent_to_fraction(units.fraction_to_percent(0.03)), 0.03, rtol=1e-15)
+
+
+def test_area_and_time_factors() -> None:
+    # Exact by definition: a hectare is a square of 100 m; a day 24 h of 60 min of 60 s; a Julian century
+    # 100 years of 365.25 days. Compared with ==: a factor typed wrong (1e3 ha, 84600 s) differs by far more.
+    assert units.M2_PER_HA == 100.0 * 100.0
+    assert units.S_PER_DAY == 24 * 60 * 60
+    assert units.DAYS_PER_JULIAN_CENTURY == 100 * 365.25
+
+
+def test_astronomical_angle_factors() -> None:
+    # Arcseconds: 60 to the arcminute, 60 arcminutes to the degree; hours of right ascension: 24 to the circle.
+    assert units.ARCSEC_PER_CIRCLE == 360 * 60 * 60
+    assert units.DEG_PER_ANGLE_HOUR * 24 == 360.0
+    # Half a circle (pi rad) is 12 h: the other way round from deg_to_rad, so a factor of 24/pi (the full
+    # circle) or 180/pi (degrees) is caught; only rounding may separate them.
+    assert units.ANGLE_HOURS_PER_RAD * float(units.deg_to_rad(180.0)) == pytest.approx(12.0, rel=1e-15)
+

@@ -7,6 +7,8 @@ Each factor is "how many SI units in one customary unit"; multiply to go to SI, 
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
@@ -18,18 +20,20 @@ KG_PER_LB = 0.45359237
 KG_PER_SHORT_TON = 2000.0 * KG_PER_LB
 # The acre of 43560 square feet (NIST SP 811, B.8).
 M2_PER_ACRE = 43560.0 * M_PER_FT**2
+# The hectare, exactly 10,000 m^2 (NIST SP 811, B.8): burned areas are reported in hectares.
+M2_PER_HA = 10_000.0
 # The international-table Btu, 1055.05585262 J (NIST SP 811, B.8); so 1 Btu/lb = 2.326 kJ/kg exactly.
 J_PER_BTU = 1055.05585262
 # Time.
 S_PER_MIN = 60.0
 S_PER_H = 3600.0
+S_PER_DAY = 24.0 * S_PER_H
 # The statute mile of 5280 ft.
 M_PER_MILE = 5280.0 * M_PER_FT
 
 # Derived factors used by the fire package.
 KG_M2_PER_LB_FT2 = KG_PER_LB / M_PER_FT**2
 KG_M2_PER_TON_ACRE = KG_PER_SHORT_TON / M2_PER_ACRE
-KG_M3_PER_LB_FT3 = KG_PER_LB / M_PER_FT**3
 PER_M_PER_PER_FT = 1.0 / M_PER_FT  # a surface-area-to-volume ratio of 1 ft^-1 is 3.2808... m^-1
 KJ_KG_PER_BTU_LB = J_PER_BTU / KG_PER_LB / 1000.0
 MPS_PER_FT_MIN = M_PER_FT / S_PER_MIN
@@ -106,5 +110,18 @@ def celsius_to_fahrenheit(celsius: ArrayLike) -> NDArray[np.float64]:
 # --- Dead fuel moisture conditioning (fire.dead_fuel_moisture) ---
 # Nelson's (2000) stick model works in centimetres, grams, calories and hours.
 M_PER_CM = 0.01
+# Nelson's (2000) model, as Bevins codes it (FMS 0.7.0 `Kelvin`: "Celsius-to-Kelvin offset (273.2 oC)"),
+# puts 0 degC at 273.2 K, not at the exact 273.15 K (NIST SP 811, B.9). The model's precomputed
+# coefficients were evaluated with 273.2 (its long-wave transfer coefficients Hrd and Hrn at sky
+# temperatures of 6 and 3 degC plus 273.2), and FARSITE conditions its fuels with the same code, so the
+# stick model keeps Nelson's rounding (0.05 K off, 0.02 % of an absolute temperature near 300 K).
+KELVIN_AT_ZERO_CELSIUS_NELSON = 273.2
 # Elevation differences in Rothermel et al.'s (1986) lapse rates are per 1000 ft.
 M_PER_KILOFOOT = 1000.0 * M_PER_FT
+# The sun's position (Montenbruck and Pfleger's low-precision sun) counts time in Julian centuries of 36525
+# days from J2000 (IAU), and angles in arcseconds (1296000 to the full circle) and hours of right
+# ascension or hour angle (24 to the circle, so 15 degrees each).
+DAYS_PER_JULIAN_CENTURY = 36525.0
+ARCSEC_PER_CIRCLE = 360.0 * 60.0 * 60.0
+DEG_PER_ANGLE_HOUR = 360.0 / 24.0
+ANGLE_HOURS_PER_RAD = 12.0 / math.pi

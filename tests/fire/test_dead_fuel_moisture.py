@@ -18,6 +18,7 @@ import rasterio
 import shapely
 
 from firedevs import units
+from firedevs.fire import dead_fuel_moisture as dfm
 from firedevs.fire import (
     DeadMoistureModel,
     FireInputError,
@@ -94,6 +95,23 @@ def wood_handbook_percent(temperature_f: float, humidity_percent: float) -> floa
     k2 = 1.09 + 2.84e-2 * t - 9.04e-5 * t**2
     kh = k * h
     return 1800.0 / w * (kh / (1.0 - kh) + (k1 * kh + 2.0 * k1 * k2 * kh**2) / (1.0 + k1 * kh + k1 * k2 * kh**2))
+
+
+@pytest.mark.parametrize(
+    ("sky_c", "coefficient"),
+    [(dfm.DAY_SKY_TEMPERATURE_C, dfm.DAY_RADIATIVE_TRANSFER_CAL_CM2_H_C),
+     (dfm.NIGHT_SKY_TEMPERATURE_C, dfm.NIGHT_RADIATIVE_TRANSFER_CAL_CM2_H_C)],
+)  # fmt: skip
+def test_long_wave_coefficients_need_nelsons_kelvin(sky_c: float, coefficient: float) -> None:
+    """Bevins' long-wave coefficients 4 x 3600 s/h x 1.37e-12 cal/cm2-s-K4 x 0.85 x T_sky^3 / 3.14159 (his pi)
+    were evaluated with 0 degC at 273.2 K, so the stick model must convert with 273.2: they agree to the 6
+    digits printed (rel 5e-6) with it, and are 5e-4 off with the exact 273.15.  Catches a "fix" of the
+    offset to 273.15 that would leave the model's temperatures and its coefficients inconsistent."""
+    def evaluated(kelvin_at_zero_c: float) -> float:
+        return 4.0 * 3600.0 * 1.37e-12 * 0.85 * (sky_c + kelvin_at_zero_c) ** 3 / 3.14159
+
+    assert evaluated(units.KELVIN_AT_ZERO_CELSIUS_NELSON) == pytest.approx(coefficient, rel=5e-6)
+    assert evaluated(273.15) != pytest.approx(coefficient, rel=1e-4)
 
 
 @pytest.mark.parametrize("temperature_c", [15.0, 25.0, 35.0])

@@ -8,6 +8,7 @@ import json
 
 import numpy as np
 
+from firedevs import units
 from firedevs.fire import (
     FUEL_MODELS,
     FireInputError,
@@ -153,7 +154,8 @@ def _run_rothermel(args: argparse.Namespace) -> int:
     print(f"{'to':<9}{'bearing':>8}{'theta (deg)':>12}{'distance (m)':>13}{'rate (m/s)':>12}{'% of max':>10}"
           f"{'delay 1 m cell (s)':>20}")  # fmt: skip
     for row in report["directions"]:
-        percent = 100.0 * row["ros_mps"] / report["ros_max_mps"] if report["ros_max_mps"] > 0.0 else 0.0
+        fraction = row["ros_mps"] / report["ros_max_mps"] if report["ros_max_mps"] > 0.0 else 0.0
+        percent = float(units.fraction_to_percent(fraction))
         delay = "inf" if row["delay_s"] is None else f"{row['delay_s']:.2f}"
         print(f"{row['compass']:<9}{row['bearing_deg']:>8.2f}{row['theta_deg']:>12.1f}{row['distance_m']:>13.4f}"
               f"{row['ros_mps']:>12.4f}{percent:>10.2f}{delay:>20}")  # fmt: skip

@@ -102,7 +102,6 @@ class MoistureSite:
 # ---------------------------------------------------------------------------------------------------------
 # Physical constants of Nelson's (2000) stick model (Bevins' FMS 0.7.0 names in brackets).
 # ---------------------------------------------------------------------------------------------------------
-NELSON_KELVIN_OFFSET = 273.2  # Celsius to kelvin as Nelson rounds it [Kelvin]
 PSYCHROMETRIC_CONSTANT_PER_C = 0.000772  # [Ap]
 CELL_CAVITY_WIDTH_RATIO = 0.8  # cell cavity / total cell width [Aw]
 CELL_CAVITY_DIAMETER_CM = 0.0023  # [Wl]
@@ -116,7 +115,8 @@ MAX_STICK_TEMPERATURE_C = 71.0  # cap on interior temperatures in Fms_Update
 DAY_SKY_TEMPERATURE_C = 6.0  # clear-sky radiative temperature by day [Tcd]
 NIGHT_SKY_TEMPERATURE_C = 3.0  # and by night [Tcn]
 # Long-wave radiative heat transfer coefficients (cal/cm2-h-C): 4 x 3600 x Stefan-Boltzmann (1.37e-12
-# cal/cm2-s-K4) x emissivity 0.85 x T_sky^3 / pi, at the day and night sky temperatures [Hrd, Hrn].
+# cal/cm2-s-K4) x emissivity 0.85 x T_sky^3 / pi, at the day and night sky temperatures in kelvin as Nelson
+# converts them (`units.KELVIN_AT_ZERO_CELSIUS_NELSON`) [Hrd, Hrn].
 DAY_RADIATIVE_TRANSFER_CAL_CM2_H_C = 0.116171
 NIGHT_RADIATIVE_TRANSFER_CAL_CM2_H_C = 0.112467
 # Pyranometer millivolts per W/m2 [Smv], fraction of the solar constant per millivolt (0.07) and the solar
@@ -178,8 +178,8 @@ HUNDRED_HOUR_STICK = NelsonStick(
     storm_transition_cm=5.0, water_film=0.005,
 )  # fmt: skip
 # FARSITE's conditioning intervals (`MoistCalcInterval`, FMC_CI.cpp): 60 min for 10-h, 120 min for 100-h.
-TEN_HOUR_INTERVAL_S = 3600.0
-HUNDRED_HOUR_INTERVAL_S = 7200.0
+TEN_HOUR_INTERVAL_S = 60.0 * units.S_PER_MIN
+HUNDRED_HOUR_INTERVAL_S = 120.0 * units.S_PER_MIN
 
 
 # ---------------------------------------------------------------------------------------------------------
@@ -234,12 +234,12 @@ def bound_water_diffusivity_cm2_h(
     """Nelson's bound water diffusivity (cm2/h): vapour diffusion through the cell cavities plus bound water
     diffusion in the cell walls, at a node's temperature and moisture (the surface humidity sets the
     isotherm's slope below the fibre saturation point, as Bevins codes it for every node)."""
-    tk = temperature_c + NELSON_KELVIN_OFFSET
+    tk = temperature_c + units.KELVIN_AT_ZERO_CELSIUS_NELSON
     latent = latent_heat_cal_mol(tk)
     vapour_specific_heat_cal_mol_k = 7.22 + 0.002374 * tk + 2.67e-07 * tk * tk
     vapour_diffusivity_cm2_h = (
         0.22 * units.S_PER_H * (SEA_LEVEL_PRESSURE_CAL_CM3 / BAROMETRIC_PRESSURE_CAL_CM3)
-        * (tk / NELSON_KELVIN_OFFSET) ** 1.75
+        * (tk / units.KELVIN_AT_ZERO_CELSIUS_NELSON) ** 1.75
     )
     saturation = saturation_vapour_pressure_cal_cm3(tk)
     c1, c2 = isotherm_coefficients(temperature_c)
@@ -342,6 +342,7 @@ def site_air(
 SOLAR_CONSTANT_W_M2 = 1370.0  # FARSITE's SimpleRadiation
 ATMOSPHERIC_TRANSPARENCY = 0.7  # "moderate forest (blue) haze" (Bevins' cdtlib, after MTCLIM)
 OPTICAL_AIR_MASS_PER_M = 0.0001467  # air mass falls with elevation (MTCLIM, in Bevins' CDT_SolarRadiation)
+_J2000 = datetime(2000, 1, 1, 12)  # the epoch of the sun's position: 1 January 2000, 12 h
 
 
 def sun_position_deg(solar_time: datetime, latitude_deg: float) -> tuple[float, float]:
@@ -350,13 +351,13 @@ def sun_position_deg(solar_time: datetime, latitude_deg: float) -> tuple[float, 
 
     Low-precision sun of Montenbruck and Pfleger ("Astronomy on the Personal Computer", MiniSun, about 1
     arc minute) and the mean sidereal time of the IAU 1982 expression."""
-    epoch_days = (solar_time - datetime(2000, 1, 1, 12)).total_seconds() / 86400.0
-    centuries = epoch_days / 36525.0
+    epoch_days = (solar_time - _J2000).total_seconds() / units.S_PER_DAY
+    centuries = epoch_days / units.DAYS_PER_JULIAN_CENTURY
     two_pi = 2.0 * math.pi
     anomaly = two_pi * ((0.993133 + 99.997361 * centuries) % 1.0)
     longitude_offset = 6893.0 * math.sin(anomaly) + 72.0 * math.sin(2.0 * anomaly)
     ecliptic_longitude = two_pi * (
-        (0.7859453 + anomaly / two_pi + (6191.2 * centuries + longitude_offset) / 1296e3) % 1.0
+        (0.7859453 + anomaly / two_pi + (6191.2 * centuries + longitude_offset) / units.ARCSEC_PER_CIRCLE) % 1.0
     )
     obliquity_cos, obliquity_sin = 0.91748, 0.39778  # of the ecliptic, 23.44 degrees
     x = math.cos(ecliptic_longitude)
@@ -364,16 +365,16 @@ def sun_position_deg(solar_time: datetime, latitude_deg: float) -> tuple[float, 
     z = obliquity_sin * math.sin(ecliptic_longitude)
     rho = math.sqrt(1.0 - z * z)
     declination = math.atan2(z, rho)
-    right_ascension_h = (24.0 / math.pi) * math.atan(y / (x + rho)) % 24.0
+    right_ascension_h = units.ANGLE_HOURS_PER_RAD * 2.0 * math.atan(y / (x + rho)) % 24.0
     midnight = solar_time.replace(hour=0, minute=0, second=0, microsecond=0)
     universal_h = (solar_time - midnight).total_seconds() / units.S_PER_H
-    midnight_centuries = (midnight - datetime(2000, 1, 1, 12)).total_seconds() / 86400.0 / 36525.0
+    midnight_centuries = (midnight - _J2000).total_seconds() / units.S_PER_DAY / units.DAYS_PER_JULIAN_CENTURY
     sidereal_h = (
         6.697374558 + 1.0027379093 * universal_h
         + (8640184.812866 + (0.093104 - 6.2e-6 * midnight_centuries) * midnight_centuries)
         * midnight_centuries / units.S_PER_H
     ) % 24.0  # fmt: skip
-    hour_angle = float(units.deg_to_rad(15.0 * (sidereal_h - right_ascension_h)))
+    hour_angle = float(units.deg_to_rad(units.DEG_PER_ANGLE_HOUR * (sidereal_h - right_ascension_h)))
     latitude = float(units.deg_to_rad(latitude_deg))
     sin_altitude = math.sin(latitude) * math.sin(declination) + math.cos(latitude) * math.cos(
         declination
@@ -525,21 +526,21 @@ class _NelsonStickModel:
         s, st = self.stick, self.state
         dt, dx, x = s.moisture_step_h, self.node_spacing_cm, self.radius_of_node_cm
         t, w, sat = st.temperature_c, st.moisture, st.saturation
-        air_k = weather.air_temperature_c + NELSON_KELVIN_OFFSET
+        air_k = weather.air_temperature_c + units.KELVIN_AT_ZERO_CELSIUS_NELSON
         dew_k = dew_point_k(air_k, weather.relative_humidity)
-        dew_c = dew_k - NELSON_KELVIN_OFFSET
+        dew_c = dew_k - units.KELVIN_AT_ZERO_CELSIUS_NELSON
         air_vapour = weather.relative_humidity * saturation_vapour_pressure_cal_cm3(air_k)
 
         # The surface: temperature, fibre saturation, humidity and equilibrium moisture.
         dry_c = dry_surface_temperature_c(weather.air_temperature_c, weather.solar_radiation_w_m2, s)
-        latent = latent_heat_cal_mol(dry_c + NELSON_KELVIN_OFFSET)
+        latent = latent_heat_cal_mol(dry_c + units.KELVIN_AT_ZERO_CELSIUS_NELSON)
         sorption = sorption_heat_cal_mol(w[0])
         _, radiative = radiative_transfer(weather.solar_radiation_w_m2)
         vapour = vapour_heat_transfer(latent, s)
         t[0] = dry_c - vapour * (dry_c - weather.air_temperature_c) / (
             radiative + s.planar_heat_transfer_cal_cm2_h_c + vapour
         )
-        surface_k = t[0] + NELSON_KELVIN_OFFSET
+        surface_k = t[0] + units.KELVIN_AT_ZERO_CELSIUS_NELSON
         st.fibre_saturation = fibre_saturation_moisture(t[0])
         free_range = self.max_moisture - st.fibre_saturation
         surface_saturation_pressure = saturation_vapour_pressure_cal_cm3(surface_k)

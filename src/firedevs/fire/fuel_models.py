@@ -140,10 +140,11 @@ def _anderson(row: tuple) -> FuelModel:
     heat = _ANDERSON_HEAT_BTU_LB * units.KJ_KG_PER_BTU_LB
     load = units.KG_M2_PER_LB_FT2
     sav = units.PER_M_PER_PER_FT
+    extinction = float(units.percent_to_fraction(mx))
     return FuelModel(
         code, f"FM{code}", name, FuelModelSet.ANDERSON_13,
         w1 * load, w10 * load, w100 * load, wh * load, ww * load,
-        s1 * sav, sh * sav, sw * sav, depth * units.M_PER_FT, mx / 100.0, heat, heat, False,
+        s1 * sav, sh * sav, sw * sav, depth * units.M_PER_FT, extinction, heat, heat, False,
     )  # fmt: skip
 
 
@@ -152,10 +153,11 @@ def _scott_burgan(row: tuple) -> FuelModel:
     load = units.KG_M2_PER_TON_ACRE
     sav = units.PER_M_PER_PER_FT
     heat_si = heat * units.KJ_KG_PER_BTU_LB
+    extinction = float(units.percent_to_fraction(mx))
     return FuelModel(
         code, short, name, FuelModelSet.SCOTT_BURGAN_40,
         w1 * load, w10 * load, w100 * load, wh * load, ww * load,
-        s1 * sav, sh * sav, sw * sav, depth * units.M_PER_FT, mx / 100.0, heat_si, heat_si, dynamic,
+        s1 * sav, sh * sav, sw * sav, depth * units.M_PER_FT, extinction, heat_si, heat_si, dynamic,
     )  # fmt: skip
 
 

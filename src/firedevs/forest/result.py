@@ -8,11 +8,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from firedevs import units
 from firedevs.errors import InvalidInputError
 from firedevs.forest.scenario import Form, Scenario
-
-# 1 ha = 10,000 m^2 (NIST SP 811, B.8); firedevs.units has no area factor in SI multiples.
-_M2_PER_HA = 10_000.0
 
 
 class CellPhase(enum.IntEnum):
@@ -73,7 +71,7 @@ class FireResult:
 
     def _cells_to_ha(self, cells: int | np.ndarray) -> float | np.ndarray:
         # Dividing last keeps round areas round: 3600 cells of 1 m^2 are 0.36 ha, not 0.36000000000000004.
-        return cells * self.scenario.grid.cell_size_m**2 / _M2_PER_HA
+        return cells * self.scenario.grid.cell_size_m**2 / units.M2_PER_HA
 
     def burned_ha_at(self, time_s: float) -> float:
         """Area (ha) of the cells ignited at or before `time_s`."""
