@@ -67,6 +67,22 @@ def test_bad_input_exits_non_zero_naming_the_flag(change: list, flag: str, capsy
     assert f"error: {flag}:" in err
 
 
+@pytest.mark.parametrize(
+    ("change", "expected"),
+    [
+        (["--m1h", "3"],
+         "error: --m1h: the default --m10h is --m1h + 0.01, which must be in [0, 3], got 3.01; give --m10h"),
+        (["--m1h", "3", "--m10h", "3"],
+         "error: --m1h: the default --m100h is --m1h + 0.02, which must be in [0, 3], got 3.02; give --m100h"),
+        (["--m1h", "0.05", "--m10h", "4"], "error: --m10h: must be in [0, 3], got 4"),  # given: blamed as it is
+    ],
+)
+def test_a_derived_default_out_of_range_blames_the_flag_given(change: list, expected: str, capsys) -> None:
+    # A 10-h moisture left out is --m1h + 0.01: blaming --m10h, which the user never typed, was the bug.
+    assert main([*PAPER, *change]) == 2
+    assert expected in capsys.readouterr().err
+
+
 def test_fuels_lists_all(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["fuels", "--json"]) == 0
     listed = json.loads(capsys.readouterr().out)

@@ -51,6 +51,8 @@ _FLAG = {
     "length_to_breadth": "--lw",
     "wind_adjustment_factor": "--waf",
 }
+# The moistures whose default is --m1h plus a step: their `args` attribute and the step.
+_DEFAULT_FROM_M1H = {"dead_10h": ("m10h", _STEP_10H), "dead_100h": ("m100h", _STEP_100H)}
 # `--wind-limit on` is Rothermel's (1972, eq. 87) cap, the one behave and FARSITE apply.
 _WIND_LIMITS = {"on": WindLimit.ROTHERMEL_1972, "off": WindLimit.NONE}
 
@@ -139,8 +141,7 @@ def _run_rothermel(args: argparse.Namespace) -> int:
     try:
         report = _rothermel_report(args)
     except FireInputError as error:
-        flag = _FLAG.get(error.argument, error.argument)
-        raise CommandInputError(flag, str(error).split(": ", 1)[-1]) from error
+        raise CommandInputError(*_blamed(error, args)) from error
     if args.json:
         print(json.dumps(report))
         return 0
@@ -160,6 +161,17 @@ def _run_rothermel(args: argparse.Namespace) -> int:
         print(f"{row['compass']:<9}{row['bearing_deg']:>8.2f}{row['theta_deg']:>12.1f}{row['distance_m']:>13.4f}"
               f"{row['ros_mps']:>12.4f}{percent:>10.2f}{delay:>20}")  # fmt: skip
     return 0
+
+
+def _blamed(error: FireInputError, args: argparse.Namespace) -> tuple[str, str]:
+    """The flag the user typed that the error is about, and the message: an error in a 10-h or 100-h moisture
+    left to its default is about --m1h, whose value the default is derived from."""
+    message = str(error).split(": ", 1)[-1]
+    derived = _DEFAULT_FROM_M1H.get(error.argument)
+    if derived is not None and getattr(args, derived[0]) is None:
+        option, step = derived
+        return "--m1h", f"the default --{option} is --m1h + {step:g}, which {message}; give --{option}"
+    return _FLAG.get(error.argument, error.argument), message
 
 
 def _rothermel_report(args: argparse.Namespace) -> dict:
