@@ -25,15 +25,6 @@ def test_derived_factors() -> None:
     assert units.KG_M2_PER_LB_FT2 / units.KG_M2_PER_TON_ACRE == pytest.approx(21.78, rel=1e-12)
 
 
-def test_angle_and_slope_round_trips() -> None:
-    values = np.array([0.0, 10.0, 45.0, 89.0])
-    # Round trips lose only floating-point rounding.
-    np.testing.assert_allclose(units.rad_to_deg(units.deg_to_rad(values)), values, rtol=1e-13, atol=1e-13)
-    np.testing.assert_allclose(units.slope_degrees_to_percent(45.0), 100.0, rtol=1e-13)
-    np.testing.assert_allclose(units.slope_percent_to_degrees(units.slope_degrees_to_percent(values)), values, rtol=1e-12, atol=1e-12)
-    np.testing.assert_allclose(units.percent_to_fraction(units.fraction_to_percent(0.03)), 0.03, rtol=1e-15)
-
-
 def test_area_and_time_factors() -> None:
     # Exact by definition: a hectare is a square of 100 m; a day 24 h of 60 min of 60 s; a Julian century
     # 100 years of 365.25 days. Compared with ==: a factor typed wrong (1e3 ha, 84600 s) differs by far more.
@@ -50,3 +41,11 @@ def test_astronomical_angle_factors() -> None:
     # circle) or 180/pi (degrees) is caught; only rounding may separate them.
     assert units.ANGLE_HOURS_PER_RAD * float(units.deg_to_rad(180.0)) == pytest.approx(12.0, rel=1e-15)
 
+
+def test_angle_and_slope_round_trips() -> None:
+    values = np.array([0.0, 10.0, 45.0, 89.0])
+    # Round trips lose only floating-point rounding.
+    np.testing.assert_allclose(units.rad_to_deg(units.deg_to_rad(values)), values, rtol=1e-13, atol=1e-13)
+    np.testing.assert_allclose(units.slope_degrees_to_percent(45.0), 100.0, rtol=1e-13)
+    np.testing.assert_allclose(units.slope_percent_to_degrees(units.slope_degrees_to_percent(values)), values, rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(units.percent_to_fraction(units.fraction_to_percent(0.03)), 0.03, rtol=1e-15)
