@@ -13,12 +13,12 @@ from __future__ import annotations
 import numpy as np
 
 from firedevs.forest.run import simulate
+from firedevs.units import M2_PER_HA
 from firedevs.forest.scenario import BUILTIN_SCENARIOS, Form, Scenario
 from firedevs.forest.rates import landscape_rates
 
 PAPER_HA = {300.0: 0.29, 900.0: 1.17, 1200.0: 4.28, 3184.0: 6.76}
 _SAMPLE_M = 0.1
-_M2_PER_HA = 10_000.0
 
 
 def ellipse_area_ha(scenario: Scenario, time_s: float) -> float:
@@ -36,7 +36,7 @@ def ellipse_area_ha(scenario: Scenario, time_s: float) -> float:
     theta = bearing - np.deg2rad(rates.direction_deg[0, 0])
     rate = rates.ros_max_mps[0, 0] * (1.0 - eccentricity) / (1.0 - eccentricity * np.cos(theta))
     inside = np.hypot(dx, dy) <= rate * time_s
-    return float(inside.sum() * _SAMPLE_M**2 / _M2_PER_HA)
+    return float(inside.sum() * _SAMPLE_M**2 / M2_PER_HA)
 
 
 def main() -> None:
