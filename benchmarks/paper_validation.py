@@ -12,10 +12,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from firedevs.forest.run import simulate
-from firedevs.units import M2_PER_HA
-from firedevs.forest.scenario import BUILTIN_SCENARIOS, Form, Scenario
 from firedevs.forest.rates import landscape_rates
+from firedevs.forest.run import simulate
+from firedevs.forest.scenario import BUILTIN_SCENARIOS, Form, Scenario
+from firedevs.units import M2_PER_HA
 
 PAPER_HA = {300.0: 0.29, 900.0: 1.17, 1200.0: 4.28, 3184.0: 6.76}
 _SAMPLE_M = 0.1
