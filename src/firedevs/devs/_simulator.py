@@ -17,7 +17,7 @@ import enum
 import heapq
 import math
 import operator
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from typing import Any, NamedTuple, NoReturn
 
 from firedevs.devs._model import INFINITY, Atomic, Model, claim, iter_models
@@ -197,9 +197,80 @@ def _deliver_fanout(dests: Any, values: Any, inbox: dict[Any, Any]) -> int:
     return receivers
 
 
+#: The value types a sender's values must have, by ``(id(sender), output port index)``: for each
+#: class, a way that requires it (see ``RouteTable.route_types``).
+ValueTypes = dict[tuple[int, int], tuple[tuple[type, str], ...]]
+
+
+def sent_bag(sender: Any, port: Any, values: Any, value_types: ValueTypes | None) -> tuple[Any, ...] | list[Any]:
+    """The bag that ``sender``'s outputs mapping sends on ``port`` with ``values``: ``values`` if a
+    tuple, else a copy of the list (the sender may change its own list in its next transition).
+
+    The one check of an output, made by the simulator for each atomic model and by a closed model
+    for each of its components, so that the two refuse the same outputs: ``SimulationError`` if
+    ``port`` is not one of the sender's output ports, if ``values`` is not a list or tuple, or, with
+    ``value_types`` (type checking on), if a value is not of a type its routes require.
+    """
+    try:
+        index = port.index
+        foreign = sender._out_ports[index] is not port  # a port of no model has index -1
+    except (AttributeError, IndexError, TypeError):  # not a port at all, or one of a larger model
+        foreign = True
+    if foreign:
+        _foreign_port(sender, port)
+    if type(values) is not tuple:
+        if type(values) is not list:
+            _not_a_bag(sender, port, values)
+        values = list(values)
+    if value_types is not None:
+        required = value_types.get((id(sender), index))
+        if required is not None:
+            check_values(sender, port, values, required)
+    return values
+
+
+def check_values(sender: Any, port: Port, values: Any, required: tuple[tuple[type, str], ...]) -> None:
+    """Refuse (``SimulationError``) a value of ``values`` that is not of each type ``required`` (with
+    the way that requires it) for what ``sender`` (an atomic model, or ``_RootInputs``) sends on ``port``."""
+    for value_type, path in required:
+        for value in values:
+            if not isinstance(value, value_type):
+                what = "input" if type(sender) is _RootInputs else f"model {sender.path!r} output"
+                raise SimulationError(
+                    f"{what} {value!r} on {port.name!r}: expected {type_name(value_type)}, on the route {path}"
+                )
+
+
+def resolve_value_types(routes: RouteTable, atomics: Iterable[Atomic], root_inputs: _RootInputs) -> ValueTypes:
+    """The types the values sent by each of ``atomics`` and by ``root_inputs`` (into the root of
+    ``routes``) must have, for ``sent_bag`` and ``check_values``; a ``CouplingError`` if the types of
+    a way disagree (``RouteTable.route_types``)."""
+    senders: list[tuple[Any, Model, tuple[Port, ...], bool]] = [(atomic, atomic, atomic._out_ports, True) for atomic in atomics]
+    senders.append((root_inputs, routes.root, routes.root._in_ports, False))
+    value_types: ValueTypes = {}
+    for sender, model, ports, is_output in senders:
+        for port in ports:
+            constraints: dict[type, str] = {}
+            for value_type, path in routes.route_types(model, port, from_output=is_output):
+                if value_type is not None:
+                    constraints.setdefault(value_type, path)
+            if constraints:
+                value_types[(id(sender), port.index)] = tuple(constraints.items())
+    return value_types
+
+
+def _foreign_port(model: Any, port: Any) -> NoReturn:
+    raise SimulationError(f"model {model.path!r} output on {port!r}, which is not one of its output ports")
+
+
+def _not_a_bag(model: Any, port: Port, values: Any) -> NoReturn:
+    raise SimulationError(f"model {model.path!r} output {values!r} on {port.name!r}: expected a list or tuple of values")
+
+
 class _RootInputs:
     """The values injected at one time, sent into the root's input ports as if by a component:
-    the step gathers them with the same code as the outputs of the imminent models."""
+    the step gathers them with the same code as the outputs of the imminent models. (A closed
+    model's inputs have one too, which stands for their sender in its type checks.)"""
 
     __slots__ = ("state", "_out_ports", "_routes", "path")
 
@@ -294,9 +365,9 @@ class Simulator:
                 atomic._routes = routes.route_table(atomic)
             self._root_inputs = _RootInputs(model, route_table_of(routes.root_input_routes()))
         #: With check_types: for each (sender, output port index), the types its values must have.
-        self._value_types: dict[tuple[int, int], tuple[tuple[type, str], ...]] = {}
+        self._value_types: ValueTypes = {}
         if check_types:
-            self._resolve_route_types(routes)
+            self._value_types = resolve_value_types(routes, self._atomics, self._root_inputs)
         # Output-free models that can run their own internal events in one call (Parallel only:
         # Classic DEVS interleaves every event with the others' by Select).
         self._batchers: set[Atomic] = set()
@@ -315,6 +386,11 @@ class Simulator:
         for rank, atomic in enumerate(self._atomics):
             atomic._rank = rank
             atomic._tn = _COLLECTED
+            # A model that routes values inside itself (a closed model) checks them as this
+            # simulator would, or not, as this simulator does.
+            set_type_checks = getattr(type(atomic), "_set_type_checks", None)
+            if set_type_checks is not None:
+                set_type_checks(atomic, check_types)
         self._transition(dict.fromkeys(self._atomics), start_time, _AT_START)
 
     def __repr__(self) -> str:
@@ -342,7 +418,9 @@ class Simulator:
                 "running to that time, or at a later time"
             )
         if self.check_types:
-            self._check_values(self._root_inputs, port, (value,))
+            required = self._value_types.get((id(self._root_inputs), port.index))
+            if required is not None:
+                check_values(self._root_inputs, port, (value,), required)
         heapq.heappush(self._inputs, (time, self._input_seq, port, value))
         self._input_seq += 1
 
@@ -443,20 +521,6 @@ class Simulator:
         heapq.heapify(self._times)
         self._entries = len(seen)
 
-    def _resolve_route_types(self, routes: RouteTable) -> None:
-        senders: list[tuple[Any, Model, tuple[Port, ...], bool]] = [
-            (atomic, atomic, atomic._out_ports, True) for atomic in self._atomics
-        ]
-        senders.append((self._root_inputs, self.model, self.model._in_ports, False))
-        for sender, model, ports, is_output in senders:
-            for port in ports:
-                constraints: dict[type, str] = {}
-                for value_type, path in routes.route_types(model, port, from_output=is_output):
-                    if value_type is not None:
-                        constraints.setdefault(value_type, path)
-                if constraints:
-                    self._value_types[(id(sender), port.index)] = tuple(constraints.items())
-
     # -- the step --------------------------------------------------------------------------------
     def _next_model_time(self) -> float:
         times = self._times
@@ -533,36 +597,24 @@ class Simulator:
         a million cells makes a few mappings, not a million.
         """
         tracer = self.tracer
-        check_types = self.check_types
+        value_types = self._value_types if self.check_types else None
         outside = OUTSIDE
         messages = 0
         for model in senders:
             out = model.output(model.state)
             if not out:
                 continue
-            ports = model._out_ports
             routes = model._routes
             for port, values in out.items():
-                index = port.index
-                try:
-                    foreign = ports[index] is not port  # a port of no model has index -1
-                except IndexError:
-                    foreign = True
-                if foreign:
-                    self._foreign_port(model, port)
-                if type(values) is not tuple:
-                    if type(values) is not list:
-                        self._not_a_bag(model, port, values)
-                    values = list(values)  # the sender may change its own list in its delta_int
+                values = sent_bag(model, port, values, value_types)
                 count = len(values)
                 if not count:
                     continue  # an empty bag is no event
-                if check_types:
-                    self._check_values(model, port, values)
                 if tracer is not None:
                     self._trace_output(t, model, port, values)
                 # The route table: one destination (model, port) in the port's two slots (most
                 # routes), or None and the destinations in a flat sequence of pairs.
+                index = port.index
                 k = index + index
                 dst = routes[k]
                 if dst is None:
@@ -704,25 +756,6 @@ class Simulator:
             )
 
     # -- errors found while stepping -----------------------------------------------------------
-    @staticmethod
-    def _foreign_port(model: Atomic, port: Any) -> None:
-        raise SimulationError(f"model {model.path!r} output on {port!r}, which is not one of its output ports")
-
-    @staticmethod
-    def _not_a_bag(model: Atomic, port: Port, values: Any) -> None:
-        raise SimulationError(
-            f"model {model.path!r} output {values!r} on {port.name!r}: expected a list or tuple of values"
-        )
-
-    def _check_values(self, sender: Any, port: Port, values: Any) -> None:
-        for value_type, path in self._value_types.get((id(sender), port.index), ()):
-            for value in values:
-                if not isinstance(value, value_type):
-                    what = "input" if sender is self._root_inputs else f"model {sender.path!r} output"
-                    raise SimulationError(
-                        f"{what} {value!r} on {port.name!r}: expected {type_name(value_type)}, on the route {path}"
-                    )
-
     @staticmethod
     def _no_state(model: Atomic) -> None:
         raise ModelError(

@@ -64,6 +64,7 @@ from firedevs.devs._model import (
 )
 from firedevs.devs._ports import Port
 from firedevs.devs._routing import OUTSIDE, RouteTable
+from firedevs.devs._simulator import ValueTypes, _RootInputs, check_values, resolve_value_types, sent_bag
 from firedevs.errors import ModelError, SimulationError
 
 _TO_OUTPUT = -1  # a route's component index that means: an output port of the closed model
@@ -111,7 +112,7 @@ class ClosedModel(Atomic):
     requires_parallel_semantics = True
 
     __slots__ = ("coupled", "components", "_path_suffixes", "_routes_of", "_input_routes", "_is_closed", "_cache", "_counts",
-                 "_lost", "__weakref__")  # fmt: skip
+                 "_inputs", "_value_types", "_lost", "__weakref__")  # fmt: skip
 
     def __init__(self, coupled: Coupled, name: str | None = None) -> None:
         if not isinstance(coupled, Coupled):
@@ -144,6 +145,9 @@ class ClosedModel(Atomic):
             self._routes_of = tuple(tuple(indexed(r) for r in table.port_routes(c)) for c in components)
             self._input_routes = tuple(indexed(r) for r in table.root_input_routes())
         self._is_closed = tuple(isinstance(c, ClosedModel) for c in components)
+        # The sender of the inputs, in type checks; the types required, while a simulator checks types.
+        self._inputs = _RootInputs(coupled, ())
+        self._value_types: ValueTypes | None = None
         self._cache: tuple[Any, ...] | None = None
         self._counts = [0, 0, 0, 0]  # internal, external, confluent, messages: of plain components
         time_next = []
@@ -156,6 +160,21 @@ class ClosedModel(Atomic):
         # change of their structure, would part from it silently, so it ends this closed model.
         self._lost: str | None = None
         claim(self, iter_models(coupled))
+
+    def _set_type_checks(self, enabled: bool) -> None:
+        """Check (or not) the values sent inside, as the simulator driving this closed model checks
+        those it routes (``Simulator(check_types=...)`` calls it): each way from a component's output
+        port, or from an input port, to a component's input port or out, as the simulator of the
+        hierarchy checks the part of its ways that is inside the coupled model."""
+        if enabled:
+            table = RouteTable(self.coupled)
+            self._value_types = resolve_value_types(table, self.components, self._inputs)
+        else:
+            self._value_types = None
+        self._cache = None  # outputs cached were checked, or not, as before
+        for component, closed in zip(self.components, self._is_closed):
+            if closed:
+                component._set_type_checks(enabled)  # type: ignore[attr-defined]
 
     def _claim_lost(self, model: Model, reason: str) -> None:
         self._lost = reason
@@ -332,7 +351,8 @@ class ClosedModel(Atomic):
         s.anchored = True
 
     def _imminent_outputs(self, s: ClosureState, t: float) -> list[tuple[int, Outputs]]:
-        """Outputs of the components whose next event is at ``t``, in Select order (cached)."""
+        """Outputs of the components whose next event is at ``t``, in Select order (cached), each
+        checked as the simulator checks an atomic model's (``sent_bag``)."""
         cache = self._cache
         if cache is not None and cache[0] is s and cache[1] == s.version:
             return cache[2]
@@ -347,9 +367,13 @@ class ClosedModel(Atomic):
                     found.add(i)
                 stack += (2 * k + 1, 2 * k + 2)
         outputs = []
+        components, states, value_types = self.components, s.states, self._value_types
         for i in sorted(found):
-            out = self.components[i].output(s.states[i])
+            component = components[i]
+            out = component.output(states[i])
             if out:
+                for port, values in out.items():
+                    sent_bag(component, port, values, value_types)  # its bag is copied when delivered
                 outputs.append((i, out))
         self._cache = (s, s.version, outputs)
         return outputs
@@ -383,7 +407,12 @@ class ClosedModel(Atomic):
             for port, values in out.items():
                 deliver(routes_of[i][port.index], values)
         if x:
+            value_types = self._value_types
             for port, values in x.items():
+                if value_types is not None:
+                    required = value_types.get((id(self._inputs), port.index))
+                    if required is not None:
+                        check_values(self._inputs, port, values, required)
                 deliver(self._input_routes[port.index], values)
 
         for i in firing:
