@@ -104,6 +104,85 @@ def test_a_failing_simulation_exits_2_and_keeps_the_trace_up_to_the_failure(
     assert [json.loads(line)["detail"] for line in trace.read_text(encoding="utf-8").splitlines()] == [1, 0]
 
 
+def test_an_exception_in_the_users_model_exits_2_naming_the_model_the_time_and_the_line(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """docs/kernel.md and the help promise status 2 when the simulation fails. Caught: a command
+    that lets the model's ZeroDivisionError out as a traceback (status 1, nothing said about the
+    model or the time), and one that names the root model, not the atomic model whose code raised."""
+    (tmp_path / "boom.py").write_text(
+        textwrap.dedent(
+            """
+            from firedevs.devs import Atomic, Coupled, OutPort
+
+            class Boom(Atomic):
+                out = OutPort(int)
+                def ta(self, s):
+                    return 1.5
+                def output(self, s):
+                    return {self.out: [s]}
+                def delta_int(self, s):
+                    return s + 1 // (1 - s)  # 1 at 1.5, then division by zero at 3.0
+
+            def build():
+                top = Coupled("top")
+                top.add_component(Boom("boom", 0))
+                return top
+            """
+        ),
+        encoding="utf-8",
+    )
+    trace = tmp_path / "trace.jsonl"
+    assert main(["devs", "trace", f"{tmp_path / 'boom.py'}:build", "--until", "10", "--out", str(trace)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("firedevs: error: ") and "Traceback" not in err
+    assert "model 'top.boom' raised ZeroDivisionError at time 3.0: integer division or modulo by zero" in err
+    assert f"({tmp_path / 'boom.py'}:11, in delta_int)" in err
+    # The trace up to the failure: the two outputs and the first internal transition, by hand.
+    assert [(r["time"], r["kind"], r["detail"]) for r in map(json.loads, trace.read_text(encoding="utf-8").splitlines())] == [
+        (1.5, "output", ["out", [0]]),
+        (1.5, "internal", 1),
+        (3.0, "output", ["out", [1]]),
+    ]
+
+
+def test_an_exception_in_a_closed_component_names_the_component(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """Caught: naming the closed model (an atomic model to the simulator) rather than its component."""
+    (tmp_path / "closed.py").write_text(
+        textwrap.dedent(
+            """
+            from firedevs.devs import Atomic, Coupled, close
+
+            class Boom(Atomic):
+                def ta(self, s):
+                    return 1.0
+                def delta_int(self, s):
+                    raise ValueError("no next state")
+
+            def build():
+                inner = Coupled("inner")
+                inner.add_component(Boom("boom", 0))
+                return close(inner)
+            """
+        ),
+        encoding="utf-8",
+    )
+    assert main(["devs", "trace", f"{tmp_path / 'closed.py'}:build", "--until", "10"]) == 2
+    assert "model 'inner.boom' raised ValueError at time 1.0: no next state" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("tool", [["dot"], ["trace", "--until", "1"]])
+def test_a_factory_that_raises_exits_2_naming_the_factory(tool: list[str], tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """A factory that raises is a bad MODULE:FACTORY (docs/kernel.md). Caught: a command that lets
+    the factory's KeyError out as a traceback with status 1."""
+    (tmp_path / "factory.py").write_text("def build():\n    return {}['model']\n", encoding="utf-8")
+    target = f"{tmp_path / 'factory.py'}:build"
+    assert main(["devs", tool[0], target, *tool[1:]]) == 2
+    captured = capsys.readouterr()
+    assert captured.out == ""
+    assert f"model {target!r}: build() raised KeyError: 'model' ({tmp_path / 'factory.py'}:2, in build)" in captured.err
+
+
 @pytest.mark.parametrize(
     ("target", "message"),
     [

@@ -12,13 +12,14 @@ import importlib
 import importlib.util
 import inspect
 import sys
+import traceback
 from collections.abc import Callable
 from pathlib import Path
 from types import ModuleType
 from typing import IO
 
 from firedevs.devs import FileFormat, Model, OutputWriter, Simulator, TraceKind, TraceWriter, to_dot
-from firedevs.errors import InvalidInputError
+from firedevs.errors import FiredevsError, InvalidInputError, SimulationError
 
 _TARGET_HELP = "the model: MODULE:FACTORY, MODULE a module name or a .py file, FACTORY a callable returning a model"
 
@@ -43,8 +44,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="simulate a model and stream its trace as JSON Lines or CSV",
         description="Simulate the model up to --until and write one line per output and transition "
         "(time, step, kind, model, detail) as it happens; values that JSON cannot hold are written as "
-        "their repr. If the simulation fails, the file holds the trace up to the failure and the "
-        "command exits with status 2.",
+        "their repr. If the simulation fails (the kernel refuses a step, or the model's own code raises: "
+        "then the message names the model, the time and the line), the file holds the trace up to the "
+        "failure and the command exits with status 2.",
     )
     trace.add_argument("target", metavar="MODULE:FACTORY", help=_TARGET_HELP)
     trace.add_argument("--until", type=float, required=True, metavar="TIME", help="simulated time to stop at (events at it included)")
@@ -99,7 +101,12 @@ def load_model(target: str) -> Model:
         ) from None
     except ValueError:
         pass  # a built-in without a signature: calling it will tell
-    model = factory()
+    try:
+        model = factory()
+    except (FiredevsError, MemoryError):
+        raise  # said as they are (a ModelError of the building names its model)
+    except Exception as error:
+        raise InvalidInputError(f"model {target!r}: {factory_name}() raised {_described(error)}") from error
     if not isinstance(model, Model):
         raise InvalidInputError(f"model {target!r}: {factory_name}() returned {model!r}, not a DEVS model")
     return model
@@ -161,8 +168,19 @@ def _run_trace(args: argparse.Namespace) -> int:
 
     def simulate(stream: IO[str]) -> None:
         with TraceWriter(stream, file_format=args.format, models=args.models, kinds=args.kinds) as trace:
-            simulator = Simulator(model, tracer=trace)
-            simulator.run(until=args.until)
+            simulator = None
+            try:
+                simulator = Simulator(model, tracer=trace)
+                simulator.run(until=args.until)
+            except (FiredevsError, MemoryError):
+                raise  # the kernel's own refusals say what and when
+            except Exception as error:
+                # The user's model raised: status 2 with what a reader needs (the model, the time,
+                # the line), as for the kernel's errors, rather than a traceback with status 1.
+                time = 0.0 if simulator is None else simulator.time  # the initial time advances: at the start
+                raiser = _raising_model(error)
+                who = f"model {raiser.path!r}" if raiser is not None else f"the simulation of {model.name!r}"
+                raise SimulationError(f"{who} raised {_described(error, time)}") from error
         if args.outputs is not None:
             _write_text(args.outputs, lambda out: _write_outputs(out, args.format, simulator))
 
@@ -174,3 +192,24 @@ def _write_outputs(stream: IO[str], file_format: FileFormat, simulator: Simulato
     with OutputWriter(stream, file_format=file_format) as outputs:
         for event in simulator.outputs:
             outputs(event)
+
+
+def _described(error: BaseException, time: float | None = None) -> str:
+    """``error``'s type, the simulated ``time``, its message and where it was raised (file:line)."""
+    where = traceback.extract_tb(error.__traceback__)[-1]
+    at = "" if time is None else f" at time {time}"
+    return f"{type(error).__name__}{at}: {error} ({where.filename}:{where.lineno}, in {where.name})"
+
+
+def _raising_model(error: BaseException) -> Model | None:
+    """The model whose method raised ``error``: the innermost frame of its traceback whose ``self``
+    is a model (a closed model's component rather than the closed model), None if there is none
+    (a tracer or writer raised)."""
+    raiser = None
+    frames = error.__traceback__
+    while frames is not None:
+        owner = frames.tb_frame.f_locals.get("self")
+        if isinstance(owner, Model):
+            raiser = owner
+        frames = frames.tb_next
+    return raiser
