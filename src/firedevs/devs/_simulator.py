@@ -169,7 +169,12 @@ def _deliver_fanout(dests: Any, values: Any, inbox: dict[Any, Any]) -> int:
     """Deliver ``values`` to every (model, port) of the flat route ``dests`` (a large fan-out) into
     ``inbox``, as ``Simulator._collect`` does, the receivers that had no inputs yet sharing one
     mapping per port and those that had the same shared inputs sharing their extension. Returns
-    the number of receivers inside the root (``OUTSIDE`` is not one)."""
+    the number of receivers inside the root (``OUTSIDE`` is not one).
+
+    Its loop repeats ``_collect``'s per-receiver step, with the sharing. One loop for both, with a
+    test of ``sharing`` per receiver, left DEVStone as it was but cost 4.8 % more machine instructions
+    per broadcast (two senders to 5,000 cells, valgrind cachegrind): a broadcast to a million cells
+    is what this loop is for, so it stays apart (and a call per receiver would cost more still)."""
     fresh: dict[Port, _SharedInputs] = {}
     # Keyed by the id of the shared inputs extended, which the entry keeps alive: once its last
     # receiver has moved on, a freed mapping's id could be reused by one made later in this call.
