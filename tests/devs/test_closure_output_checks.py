@@ -235,3 +235,29 @@ def test_good_outputs_give_the_same_bags_in_both_forms_with_check_types() -> Non
     # The recorder's state is the last bag it took: the closure's bag holds the same values.
     assert sorted(closed.component_states()["top.r"]) == [1, 2, 3]
     assert closed.transition_counts() == (3, 1, 0, 3)  # a at 1, b at 1 and 2; r once; 3 values
+
+
+def test_a_bag_merged_from_two_senders_enters_a_closed_model() -> None:
+    """Two generators send at 1 into one input of a closed model: the simulator merges their values
+    into one bag of its own (a list subclass), which the closed model sends on to its component.
+    Caught: a closed model whose check of its inputs refuses the simulator's merged bag as "not a
+    list or tuple". The bag, by hand: both generators' first value, 0."""
+    from tests.devs.models import Generator
+
+    def build(closed: bool) -> tuple[Coupled, Model]:
+        top, box = Coupled("top"), Coupled("box")
+        box.add_component(Recorder("r"))
+        box.add_in_port("in", int)
+        box.connect(box, "in", "r", "in")
+        inner = close(box) if closed else box
+        top.add_components(Generator("g1", count=1), Generator("g2", count=1), inner)
+        top.connect("g1", "out", inner, "in")
+        top.connect("g2", "out", inner, "in")
+        return top, inner
+
+    hierarchy, box = build(closed=False)
+    Simulator(hierarchy, check_types=True).run()
+    assert box.component("r").log == [(1.0, [0, 0])]  # type: ignore[attr-defined]
+    top, closed = build(closed=True)
+    Simulator(top, check_types=True).run()
+    assert closed.component_states()["top.box.r"] == (0, 0)  # type: ignore[attr-defined]

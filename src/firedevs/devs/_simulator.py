@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import dataclasses
 import enum
+import functools
 import heapq
 import math
 import operator
@@ -167,11 +168,11 @@ def _extended_inputs(box: _SharedInputs, port: Port, values: Any) -> _SharedInpu
 
 def _deliver_fanout(dests: Any, values: Any, inbox: dict[Any, Any]) -> int:
     """Deliver ``values`` to every (model, port) of the flat route ``dests`` (a large fan-out) into
-    ``inbox``, as ``Simulator._collect`` does, the receivers that had no inputs yet sharing one
+    ``inbox``, as ``collect`` does, the receivers that had no inputs yet sharing one
     mapping per port and those that had the same shared inputs sharing their extension. Returns
     the number of receivers inside the root (``OUTSIDE`` is not one).
 
-    Its loop repeats ``_collect``'s per-receiver step, with the sharing. One loop for both, with a
+    Its loop repeats ``collect``'s per-receiver step, with the sharing. One loop for both, with a
     test of ``sharing`` per receiver, left DEVStone as it was but cost 4.8 % more machine instructions
     per broadcast (two senders to 5,000 cells, valgrind cachegrind): a broadcast to a million cells
     is what this loop is for, so it stays apart (and a call per receiver would cost more still)."""
@@ -207,31 +208,98 @@ def _deliver_fanout(dests: Any, values: Any, inbox: dict[Any, Any]) -> int:
 ValueTypes = dict[tuple[int, int], tuple[tuple[type, str], ...]]
 
 
-def sent_bag(sender: Any, port: Any, values: Any, value_types: ValueTypes | None) -> tuple[Any, ...] | list[Any]:
-    """The bag that ``sender``'s outputs mapping sends on ``port`` with ``values``: ``values`` if a
-    tuple, else a copy of the list (the sender may change its own list in its next transition).
+def collect(
+    senders: list[Any],
+    states: list[Any] | None,
+    inbox: dict[Any, Any],
+    value_types: ValueTypes | None,
+    trace_output: Callable[[Any, Port, Any], None] | None,
+) -> int:
+    """Check the outputs of ``senders`` and deliver them into ``inbox``: receiver -> {input port: bag}.
+    Returns the number of values delivered to atomic input ports (not those leaving the root, to
+    ``OUTSIDE``).
 
-    The one check of an output, made by the simulator for each atomic model and by a closed model
-    for each of its components, so that the two refuse the same outputs: ``SimulationError`` if
-    ``port`` is not one of the sender's output ports, if ``values`` is not a list or tuple, or, with
-    ``value_types`` (type checking on), if a value is not of a type its routes require.
+    The one way outputs travel, for the simulator's atomic models and for a closed model's
+    components, so that both refuse the same outputs and make the same bags. A sender's outputs
+    are ``sender.output(state)``, its state ``sender.state``, or ``states[sender._rank]`` with
+    ``states`` (a closed model's, which keeps its components' states). Each value list is refused
+    (``SimulationError``) if its port is not one of the sender's output ports, if it is not a list
+    or tuple, or, with ``value_types`` (type checking on), if a value is not of a type its routes
+    require; each bag is passed to ``trace_output(sender, port, bag)`` if given, then sent along
+    the sender's route table ``sender._routes``.
+
+    Half of every simulation's time is spent here, so it is written for speed: no call per
+    value. A bag is the sender's tuple, or a copy of its list (the sender may change its own list
+    in its next transition), shared by its receivers and never changed; a second sender to the
+    same port makes a ``_Bag`` that later senders extend, so that n senders into one port cost
+    O(n). The receivers of a large fan-out (``_deliver_fanout``) share their inputs mapping while
+    they receive alike: a broadcast to a million cells makes a few mappings, not a million.
     """
-    try:
-        index = port.index
-        foreign = sender._out_ports[index] is not port  # a port of no model has index -1
-    except (AttributeError, IndexError, TypeError):  # not a port at all, or one of a larger model
-        foreign = True
-    if foreign:
-        _foreign_port(sender, port)
-    if type(values) is not tuple:
-        if type(values) is not list:
-            _not_a_bag(sender, port, values)
-        values = list(values)
-    if value_types is not None:
-        required = value_types.get((id(sender), index))
-        if required is not None:
-            check_values(sender, port, values, required)
-    return values
+    outside = OUTSIDE
+    messages = 0
+    for model in senders:
+        out = model.output(model.state if states is None else states[model._rank])
+        if not out:
+            continue
+        ports = model._out_ports
+        routes = model._routes
+        for port, values in out.items():
+            try:
+                index = port.index
+                foreign = ports[index] is not port  # a port of no model has index -1
+            except (AttributeError, IndexError, TypeError):  # not a port at all, or one of a larger model
+                foreign = True
+            if foreign:
+                _foreign_port(model, port)
+            if type(values) is not tuple:
+                # A bag the kernel merged (``_Bag``) is a list too: a closed model's input, or a
+                # model relaying its inputs.
+                if type(values) is not list and type(values) is not _Bag:
+                    _not_a_bag(model, port, values)
+                values = list(values)
+            count = len(values)
+            if not count:
+                continue  # an empty bag is no event
+            if value_types is not None:
+                required = value_types.get((id(model), index))
+                if required is not None:
+                    check_values(model, port, values, required)
+            if trace_output is not None:
+                trace_output(model, port, values)
+            # The route table: one destination (model, port) in the port's two slots (most
+            # routes), or None and the destinations in a flat sequence of pairs.
+            k = index + index
+            dst = routes[k]
+            if dst is None:
+                dests = routes[k + 1]
+                n = len(dests)
+                if n > _SHARING_ROUTE_SLOTS:
+                    messages += count * _deliver_fanout(dests, values, inbox)
+                    continue
+                if not n:
+                    continue
+                dst = dests[0]
+                dst_port = dests[1]
+            else:
+                dst_port = routes[k + 1]
+                n = 2
+            i = 2
+            while True:
+                box = inbox.get(dst)
+                if box is None:
+                    inbox[dst] = {dst_port: values}
+                elif type(box) is _SharedInputs:
+                    inbox[dst] = _extended_inputs(box, dst_port, values)
+                else:
+                    _merge(box, dst_port, values)
+                if dst is not outside:
+                    messages += count
+                if i == n:
+                    break
+                dst = dests[i]
+                dst_port = dests[i + 1]
+                i += 2
+    return messages
 
 
 def check_values(sender: Any, port: Port, values: Any, required: tuple[tuple[type, str], ...]) -> None:
@@ -248,7 +316,7 @@ def check_values(sender: Any, port: Port, values: Any, required: tuple[tuple[typ
 
 def resolve_value_types(routes: RouteTable, atomics: Iterable[Atomic], root_inputs: _RootInputs) -> ValueTypes:
     """The types the values sent by each of ``atomics`` and by ``root_inputs`` (into the root of
-    ``routes``) must have, for ``sent_bag`` and ``check_values``; a ``CouplingError`` if the types of
+    ``routes``) must have, for ``collect`` and ``check_values``; a ``CouplingError`` if the types of
     a way disagree (``RouteTable.route_types``)."""
     senders: list[tuple[Any, Model, tuple[Port, ...], bool]] = [(atomic, atomic, atomic._out_ports, True) for atomic in atomics]
     senders.append((root_inputs, routes.root, routes.root._in_ports, False))
@@ -592,66 +660,12 @@ class Simulator:
         return self._root_inputs
 
     def _collect(self, senders: list[Any], t: float, inbox: dict[Any, Any]) -> None:
-        """Deliver the outputs of ``senders`` into ``inbox``: receiver -> {input port: bag}.
-
-        Half of every simulation's time is spent here, so it is written for speed: no call per
-        value. A bag is the sender's tuple, or a copy of its list, shared by its receivers and
-        never changed; a second sender to the same port makes a ``_Bag`` that later senders
-        extend, so that n senders into one port cost O(n). The receivers of a large fan-out
-        (``_deliver_fanout``) share their inputs mapping while they receive alike: a broadcast to
-        a million cells makes a few mappings, not a million.
-        """
-        tracer = self.tracer
+        """Deliver the outputs of ``senders`` into ``inbox`` (``collect``)."""
+        trace_output = None
+        if self.tracer is not None:
+            trace_output = functools.partial(self._trace_output, t)
         value_types = self._value_types if self.check_types else None
-        outside = OUTSIDE
-        messages = 0
-        for model in senders:
-            out = model.output(model.state)
-            if not out:
-                continue
-            routes = model._routes
-            for port, values in out.items():
-                values = sent_bag(model, port, values, value_types)
-                count = len(values)
-                if not count:
-                    continue  # an empty bag is no event
-                if tracer is not None:
-                    self._trace_output(t, model, port, values)
-                # The route table: one destination (model, port) in the port's two slots (most
-                # routes), or None and the destinations in a flat sequence of pairs.
-                index = port.index
-                k = index + index
-                dst = routes[k]
-                if dst is None:
-                    dests = routes[k + 1]
-                    n = len(dests)
-                    if n > _SHARING_ROUTE_SLOTS:
-                        messages += count * _deliver_fanout(dests, values, inbox)
-                        continue
-                    if not n:
-                        continue
-                    dst = dests[0]
-                    dst_port = dests[1]
-                else:
-                    dst_port = routes[k + 1]
-                    n = 2
-                i = 2
-                while True:
-                    box = inbox.get(dst)
-                    if box is None:
-                        inbox[dst] = {dst_port: values}
-                    elif type(box) is _SharedInputs:
-                        inbox[dst] = _extended_inputs(box, dst_port, values)
-                    else:
-                        _merge(box, dst_port, values)
-                    if dst is not outside:
-                        messages += count
-                    if i == n:
-                        break
-                    dst = dests[i]
-                    dst_port = dests[i + 1]
-                    i += 2
-        self._messages += messages
+        self._messages += collect(senders, None, inbox, value_types, trace_output)
 
     def _transition(self, inbox: dict[Any, Any], t: float, given: _Given | None = None) -> list[Atomic]:
         """Every model in ``inbox`` takes its transition at ``t`` and is scheduled; returns the

@@ -6,7 +6,8 @@ component's state and its time of last event on the closed model's own clock (el
 follows from them); its time advance is the least remaining time of its components; its
 transitions fire the imminent components, route their outputs through the coupled model's IC,
 route external input through its EIC, and its output function sends the imminent components'
-outputs through its EOC. Components with no pending event and no input are not touched.
+outputs through its EOC, all with the simulator's own delivery (``collect``: the same checks,
+the same bags). Components with no pending event and no input are not touched.
 
 Nested coupled models are resolved into direct connections first (as the simulator does), which
 is the closure of the closures of the inner levels, composed. A closed model is an ``Atomic`` like
@@ -62,13 +63,9 @@ from firedevs.devs._model import (
     iter_models,
     time_until,
 )
-from firedevs.devs._ports import Port
-from firedevs.devs._routing import OUTSIDE, RouteTable
-from firedevs.devs._simulator import ValueTypes, _RootInputs, check_values, resolve_value_types, sent_bag
+from firedevs.devs._routing import OUTSIDE, RouteTable, route_table_of
+from firedevs.devs._simulator import ValueTypes, _RootInputs, collect, resolve_value_types
 from firedevs.errors import ModelError, SimulationError
-
-_TO_OUTPUT = -1  # a route's component index that means: an output port of the closed model
-
 
 #: ``time_next[i]`` of a component collected for firing: NaN equals no heap entry's time, so every
 #: other entry for it is stale (a number such as -1 could be a real time, start times may be negative).
@@ -111,8 +108,8 @@ class ClosedModel(Atomic):
     #: Classic DEVS semantics refuses it.
     requires_parallel_semantics = True
 
-    __slots__ = ("coupled", "components", "_path_suffixes", "_routes_of", "_input_routes", "_is_closed", "_cache", "_counts",
-                 "_inputs", "_value_types", "_lost", "__weakref__")  # fmt: skip
+    __slots__ = ("coupled", "components", "_path_suffixes", "_is_closed", "_has_closed", "_inputs", "_value_types", "_cache",
+                 "_counts", "_lost", "__weakref__")  # fmt: skip
 
     def __init__(self, coupled: Coupled, name: str | None = None) -> None:
         if not isinstance(coupled, Coupled):
@@ -127,26 +124,9 @@ class ClosedModel(Atomic):
         self.components: tuple[Atomic, ...] = tuple(components)
         root_path = len(coupled.path)
         self._path_suffixes = tuple(component.path[root_path:] for component in components)
-        index_of = {id(component): i for i, component in enumerate(components)}
-        own_out = self._out_ports
-
-        def indexed(route: tuple[Any, ...]) -> tuple[tuple[int, Port], ...]:
-            pairs = []
-            for k in range(0, len(route), 2):
-                dst, port = route[k], route[k + 1]
-                if dst is OUTSIDE:
-                    pairs.append((_TO_OUTPUT, own_out[port.index]))
-                else:
-                    pairs.append((index_of[id(dst)], port))
-            return tuple(pairs)
-
-        table = RouteTable(coupled)
-        with table.resolving():
-            self._routes_of = tuple(tuple(indexed(r) for r in table.port_routes(c)) for c in components)
-            self._input_routes = tuple(indexed(r) for r in table.root_input_routes())
         self._is_closed = tuple(isinstance(c, ClosedModel) for c in components)
-        # The sender of the inputs, in type checks; the types required, while a simulator checks types.
-        self._inputs = _RootInputs(coupled, ())
+        self._has_closed = any(self._is_closed)
+        #: While a simulator checks types: the types the values sent inside must have (``collect``).
         self._value_types: ValueTypes | None = None
         self._cache: tuple[Any, ...] | None = None
         self._counts = [0, 0, 0, 0]  # internal, external, confluent, messages: of plain components
@@ -160,6 +140,16 @@ class ClosedModel(Atomic):
         # change of their structure, would part from it silently, so it ends this closed model.
         self._lost: str | None = None
         claim(self, iter_models(coupled))
+        # Outputs travel as in the simulator (``collect``), which reads the run state a simulator
+        # keeps on its models: each component's route table and rank (here its index, which is its
+        # Select order), written once the models are claimed. The inputs of the closed model are
+        # sent along the coupled model's EIC, as a simulator sends injected values.
+        table = RouteTable(coupled)
+        with table.resolving():
+            for rank, component in enumerate(components):
+                component._rank = rank
+                component._routes = table.route_table(component)
+            self._inputs = _RootInputs(self, route_table_of(table.root_input_routes()))
 
     def _set_type_checks(self, enabled: bool) -> None:
         """Check (or not) the values sent inside, as the simulator driving this closed model checks
@@ -167,8 +157,7 @@ class ClosedModel(Atomic):
         port, or from an input port, to a component's input port or out, as the simulator of the
         hierarchy checks the part of its ways that is inside the coupled model."""
         if enabled:
-            table = RouteTable(self.coupled)
-            self._value_types = resolve_value_types(table, self.components, self._inputs)
+            self._value_types = resolve_value_types(RouteTable(self.coupled), self.components, self._inputs)
         else:
             self._value_types = None
         self._cache = None  # outputs cached were checked, or not, as before
@@ -195,17 +184,12 @@ class ClosedModel(Atomic):
     def output(self, s: ClosureState) -> Outputs:
         if not s.heap:
             return {}
-        outputs = self._imminent_outputs(s, s.heap[0][0])
-        result: dict[Port, list[Any]] = {}
-        routes_of = self._routes_of
-        for i, out in outputs:
-            for port, values in out.items():
-                if not values:
-                    continue  # an empty bag is no event
-                for dst, dst_port in routes_of[i][port.index]:
-                    if dst == _TO_OUTPUT:
-                        result.setdefault(dst_port, []).extend(values)
-        return result
+        box = self._collected(s, s.heap[0][0])[0].get(OUTSIDE)
+        if not box:
+            return {}
+        own = self._out_ports
+        # A merged bag is a list of the kernel's own: given out as a tuple, which no one changes.
+        return {own[port.index]: tuple(bag) for port, bag in box.items()}
 
     # The simulator gives a transition no time, only ``time_last`` (which it keeps on the model) and
     # ``e``; a closed model inside another gets absolute times from it through ``_step``.
@@ -350,9 +334,12 @@ class ClosedModel(Atomic):
         s.clock = start
         s.anchored = True
 
-    def _imminent_outputs(self, s: ClosureState, t: float) -> list[tuple[int, Outputs]]:
-        """Outputs of the components whose next event is at ``t``, in Select order (cached), each
-        checked as the simulator checks an atomic model's (``sent_bag``)."""
+    def _collected(self, s: ClosureState, t: float) -> tuple[dict[Any, Any], int]:
+        """The outputs of the components whose next event is at ``t`` (in Select order), checked and
+        delivered as the simulator delivers its atomic models' (``collect``): the inputs of each
+        receiver (``OUTSIDE``: the closed model's outputs, by the coupled model's ports), and the
+        number of values delivered to components. Cached: the closed model's output function and
+        its transition both need them."""
         cache = self._cache
         if cache is not None and cache[0] is s and cache[1] == s.version:
             return cache[2]
@@ -366,57 +353,43 @@ class ClosedModel(Atomic):
                 if time_next[i] == t:
                     found.add(i)
                 stack += (2 * k + 1, 2 * k + 2)
-        outputs = []
-        components, states, value_types = self.components, s.states, self._value_types
-        for i in sorted(found):
-            component = components[i]
-            out = component.output(states[i])
-            if out:
-                for port, values in out.items():
-                    sent_bag(component, port, values, value_types)  # its bag is copied when delivered
-                outputs.append((i, out))
-        self._cache = (s, s.version, outputs)
-        return outputs
+        components = self.components
+        inbox: dict[Any, Any] = {}
+        messages = collect([components[i] for i in sorted(found)], s.states, inbox, self._value_types, None)
+        result = (inbox, messages)
+        self._cache = (s, s.version, result)
+        return result
 
     def _advance(self, s: ClosureState, t: float, x: Inputs | None, *, imminent: bool) -> ClosureState:
         components, states = self.components, s.states
         time_last, time_next, heap = s.time_last, s.time_next, s.heap
-        routes_of, is_closed, counts = self._routes_of, self._is_closed, self._counts
-        outputs = self._imminent_outputs(s, t) if imminent else []
+        is_closed, counts = self._is_closed, self._counts
         firing: list[int] = []
         if imminent:
+            inbox, messages = self._collected(s, t)
             while heap and heap[0][0] == t:
                 _, i = heapq.heappop(heap)
                 if time_next[i] == t:
                     time_next[i] = _COLLECTED  # duplicates of its entry are now stale
                     firing.append(i)
-        inbox: dict[int, dict[Port, list[Any]]] = {}
-
-        def deliver(route: tuple[tuple[int, Port], ...], values: Any) -> None:
-            if not values:
-                return  # an empty bag is no event
-            for dst, dst_port in route:
-                if dst == _TO_OUTPUT:
-                    continue  # sent out by the output function already
-                box = inbox.setdefault(dst, {})
-                box.setdefault(dst_port, []).extend(values)
-                if not is_closed[dst]:
-                    counts[3] += len(values)
-
-        for i, out in outputs:
-            for port, values in out.items():
-                deliver(routes_of[i][port.index], values)
+        else:
+            inbox, messages = {}, 0
         if x:
-            value_types = self._value_types
-            for port, values in x.items():
-                if value_types is not None:
-                    required = value_types.get((id(self._inputs), port.index))
-                    if required is not None:
-                        check_values(self._inputs, port, values, required)
-                deliver(self._input_routes[port.index], values)
+            # After the components' outputs, as the simulator sends injected values after them.
+            inputs = self._inputs
+            inputs.state = x
+            messages += collect([inputs], None, inbox, self._value_types, None)
+            inputs.state = {}
+        inbox.pop(OUTSIDE, None)  # sent out by the output function already
+        if self._has_closed:
+            # A closed component counts the values it delivers to its own components.
+            for receiver, bags in inbox.items():
+                if is_closed[receiver._rank]:
+                    messages -= sum(map(len, bags.values()))
+        counts[3] += messages
 
         for i in firing:
-            xi = inbox.pop(i, None)
+            xi = inbox.pop(components[i], None)
             if is_closed[i]:
                 new = components[i]._step(states[i], time_last[i], None, xi)
             elif xi is None:
@@ -426,14 +399,15 @@ class ClosedModel(Atomic):
                 new = components[i].delta_conf(states[i], xi)
                 counts[2] += 1
             self._settle(s, i, new, t)
-        for j, xj in inbox.items():
+        for receiver, xj in inbox.items():
+            j = receiver._rank
             e = t - time_last[j]
             if not 0.0 <= e:
-                raise SimulationError(f"{self.name!r}: component {components[j].path!r} would go back in time")
+                raise SimulationError(f"{self.name!r}: component {receiver.path!r} would go back in time")
             if is_closed[j]:
-                new = components[j]._step(states[j], time_last[j], t, xj)
+                new = receiver._step(states[j], time_last[j], t, xj)
             else:
-                new = components[j].delta_ext(states[j], e, xj)
+                new = receiver.delta_ext(states[j], e, xj)
                 counts[1] += 1
             self._settle(s, j, new, t)
         while heap and time_next[heap[0][1]] != heap[0][0]:
