@@ -14,10 +14,11 @@ from __future__ import annotations
 
 import dataclasses
 import enum
+import functools
 import heapq
 import math
 import operator
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from typing import Any, NamedTuple, NoReturn
 
 from firedevs.devs._model import INFINITY, Atomic, Model, claim, iter_models
@@ -167,9 +168,14 @@ def _extended_inputs(box: _SharedInputs, port: Port, values: Any) -> _SharedInpu
 
 def _deliver_fanout(dests: Any, values: Any, inbox: dict[Any, Any]) -> int:
     """Deliver ``values`` to every (model, port) of the flat route ``dests`` (a large fan-out) into
-    ``inbox``, as ``Simulator._collect`` does, the receivers that had no inputs yet sharing one
+    ``inbox``, as ``collect`` does, the receivers that had no inputs yet sharing one
     mapping per port and those that had the same shared inputs sharing their extension. Returns
-    the number of receivers inside the root (``OUTSIDE`` is not one)."""
+    the number of receivers inside the root (``OUTSIDE`` is not one).
+
+    Its loop repeats ``collect``'s per-receiver step, with the sharing. One loop for both, with a
+    test of ``sharing`` per receiver, left DEVStone as it was but cost 4.8 % more machine instructions
+    per broadcast (two senders to 5,000 cells, valgrind cachegrind): a broadcast to a million cells
+    is what this loop is for, so it stays apart (and a call per receiver would cost more still)."""
     fresh: dict[Port, _SharedInputs] = {}
     # Keyed by the id of the shared inputs extended, which the entry keeps alive: once its last
     # receiver has moved on, a freed mapping's id could be reused by one made later in this call.
@@ -197,9 +203,147 @@ def _deliver_fanout(dests: Any, values: Any, inbox: dict[Any, Any]) -> int:
     return receivers
 
 
+#: The value types a sender's values must have, by ``(id(sender), output port index)``: for each
+#: class, a way that requires it (see ``RouteTable.route_types``).
+ValueTypes = dict[tuple[int, int], tuple[tuple[type, str], ...]]
+
+
+def collect(
+    senders: list[Any],
+    states: list[Any] | None,
+    inbox: dict[Any, Any],
+    value_types: ValueTypes | None,
+    trace_output: Callable[[Any, Port, Any], None] | None,
+) -> int:
+    """Check the outputs of ``senders`` and deliver them into ``inbox``: receiver -> {input port: bag}.
+    Returns the number of values delivered to atomic input ports (not those leaving the root, to
+    ``OUTSIDE``).
+
+    The one way outputs travel, for the simulator's atomic models and for a closed model's
+    components, so that both refuse the same outputs and make the same bags. A sender's outputs
+    are ``sender.output(state)``, its state ``sender.state``, or ``states[sender._rank]`` with
+    ``states`` (a closed model's, which keeps its components' states). Each value list is refused
+    (``SimulationError``) if its port is not one of the sender's output ports, if it is not a list
+    or tuple, or, with ``value_types`` (type checking on), if a value is not of a type its routes
+    require; each bag is passed to ``trace_output(sender, port, bag)`` if given, then sent along
+    the sender's route table ``sender._routes``.
+
+    Half of every simulation's time is spent here, so it is written for speed: no call per
+    value. A bag is the sender's tuple, or a copy of its list (the sender may change its own list
+    in its next transition), shared by its receivers and never changed; a second sender to the
+    same port makes a ``_Bag`` that later senders extend, so that n senders into one port cost
+    O(n). The receivers of a large fan-out (``_deliver_fanout``) share their inputs mapping while
+    they receive alike: a broadcast to a million cells makes a few mappings, not a million.
+    """
+    outside = OUTSIDE
+    messages = 0
+    for model in senders:
+        out = model.output(model.state if states is None else states[model._rank])
+        if not out:
+            continue
+        ports = model._out_ports
+        routes = model._routes
+        for port, values in out.items():
+            try:
+                index = port.index
+                foreign = ports[index] is not port  # a port of no model has index -1
+            except (AttributeError, IndexError, TypeError):  # not a port at all, or one of a larger model
+                foreign = True
+            if foreign:
+                _foreign_port(model, port)
+            if type(values) is not tuple:
+                # A bag the kernel merged (``_Bag``) is a list too: a closed model's input, or a
+                # model relaying its inputs.
+                if type(values) is not list and type(values) is not _Bag:
+                    _not_a_bag(model, port, values)
+                values = list(values)
+            count = len(values)
+            if not count:
+                continue  # an empty bag is no event
+            if value_types is not None:
+                required = value_types.get((id(model), index))
+                if required is not None:
+                    check_values(model, port, values, required)
+            if trace_output is not None:
+                trace_output(model, port, values)
+            # The route table: one destination (model, port) in the port's two slots (most
+            # routes), or None and the destinations in a flat sequence of pairs.
+            k = index + index
+            dst = routes[k]
+            if dst is None:
+                dests = routes[k + 1]
+                n = len(dests)
+                if n > _SHARING_ROUTE_SLOTS:
+                    messages += count * _deliver_fanout(dests, values, inbox)
+                    continue
+                if not n:
+                    continue
+                dst = dests[0]
+                dst_port = dests[1]
+            else:
+                dst_port = routes[k + 1]
+                n = 2
+            i = 2
+            while True:
+                box = inbox.get(dst)
+                if box is None:
+                    inbox[dst] = {dst_port: values}
+                elif type(box) is _SharedInputs:
+                    inbox[dst] = _extended_inputs(box, dst_port, values)
+                else:
+                    _merge(box, dst_port, values)
+                if dst is not outside:
+                    messages += count
+                if i == n:
+                    break
+                dst = dests[i]
+                dst_port = dests[i + 1]
+                i += 2
+    return messages
+
+
+def check_values(sender: Any, port: Port, values: Any, required: tuple[tuple[type, str], ...]) -> None:
+    """Refuse (``SimulationError``) a value of ``values`` that is not of each type ``required`` (with
+    the way that requires it) for what ``sender`` (an atomic model, or ``_RootInputs``) sends on ``port``."""
+    for value_type, path in required:
+        for value in values:
+            if not isinstance(value, value_type):
+                what = "input" if type(sender) is _RootInputs else f"model {sender.path!r} output"
+                raise SimulationError(
+                    f"{what} {value!r} on {port.name!r}: expected {type_name(value_type)}, on the route {path}"
+                )
+
+
+def resolve_value_types(routes: RouteTable, atomics: Iterable[Atomic], root_inputs: _RootInputs) -> ValueTypes:
+    """The types the values sent by each of ``atomics`` and by ``root_inputs`` (into the root of
+    ``routes``) must have, for ``collect`` and ``check_values``; a ``CouplingError`` if the types of
+    a way disagree (``RouteTable.route_types``)."""
+    senders: list[tuple[Any, Model, tuple[Port, ...], bool]] = [(atomic, atomic, atomic._out_ports, True) for atomic in atomics]
+    senders.append((root_inputs, routes.root, routes.root._in_ports, False))
+    value_types: ValueTypes = {}
+    for sender, model, ports, is_output in senders:
+        for port in ports:
+            constraints: dict[type, str] = {}
+            for value_type, path in routes.route_types(model, port, from_output=is_output):
+                if value_type is not None:
+                    constraints.setdefault(value_type, path)
+            if constraints:
+                value_types[(id(sender), port.index)] = tuple(constraints.items())
+    return value_types
+
+
+def _foreign_port(model: Any, port: Any) -> NoReturn:
+    raise SimulationError(f"model {model.path!r} output on {port!r}, which is not one of its output ports")
+
+
+def _not_a_bag(model: Any, port: Port, values: Any) -> NoReturn:
+    raise SimulationError(f"model {model.path!r} output {values!r} on {port.name!r}: expected a list or tuple of values")
+
+
 class _RootInputs:
     """The values injected at one time, sent into the root's input ports as if by a component:
-    the step gathers them with the same code as the outputs of the imminent models."""
+    the step gathers them with the same code as the outputs of the imminent models. (A closed
+    model's inputs have one too, which stands for their sender in its type checks.)"""
 
     __slots__ = ("state", "_out_ports", "_routes", "path")
 
@@ -294,9 +438,9 @@ class Simulator:
                 atomic._routes = routes.route_table(atomic)
             self._root_inputs = _RootInputs(model, route_table_of(routes.root_input_routes()))
         #: With check_types: for each (sender, output port index), the types its values must have.
-        self._value_types: dict[tuple[int, int], tuple[tuple[type, str], ...]] = {}
+        self._value_types: ValueTypes = {}
         if check_types:
-            self._resolve_route_types(routes)
+            self._value_types = resolve_value_types(routes, self._atomics, self._root_inputs)
         # Output-free models that can run their own internal events in one call (Parallel only:
         # Classic DEVS interleaves every event with the others' by Select).
         self._batchers: set[Atomic] = set()
@@ -315,6 +459,11 @@ class Simulator:
         for rank, atomic in enumerate(self._atomics):
             atomic._rank = rank
             atomic._tn = _COLLECTED
+            # A model that routes values inside itself (a closed model) checks them as this
+            # simulator would, or not, as this simulator does.
+            set_type_checks = getattr(type(atomic), "_set_type_checks", None)
+            if set_type_checks is not None:
+                set_type_checks(atomic, check_types)
         self._transition(dict.fromkeys(self._atomics), start_time, _AT_START)
 
     def __repr__(self) -> str:
@@ -342,7 +491,9 @@ class Simulator:
                 "running to that time, or at a later time"
             )
         if self.check_types:
-            self._check_values(self._root_inputs, port, (value,))
+            required = self._value_types.get((id(self._root_inputs), port.index))
+            if required is not None:
+                check_values(self._root_inputs, port, (value,), required)
         heapq.heappush(self._inputs, (time, self._input_seq, port, value))
         self._input_seq += 1
 
@@ -443,20 +594,6 @@ class Simulator:
         heapq.heapify(self._times)
         self._entries = len(seen)
 
-    def _resolve_route_types(self, routes: RouteTable) -> None:
-        senders: list[tuple[Any, Model, tuple[Port, ...], bool]] = [
-            (atomic, atomic, atomic._out_ports, True) for atomic in self._atomics
-        ]
-        senders.append((self._root_inputs, self.model, self.model._in_ports, False))
-        for sender, model, ports, is_output in senders:
-            for port in ports:
-                constraints: dict[type, str] = {}
-                for value_type, path in routes.route_types(model, port, from_output=is_output):
-                    if value_type is not None:
-                        constraints.setdefault(value_type, path)
-                if constraints:
-                    self._value_types[(id(sender), port.index)] = tuple(constraints.items())
-
     # -- the step --------------------------------------------------------------------------------
     def _next_model_time(self) -> float:
         times = self._times
@@ -523,78 +660,12 @@ class Simulator:
         return self._root_inputs
 
     def _collect(self, senders: list[Any], t: float, inbox: dict[Any, Any]) -> None:
-        """Deliver the outputs of ``senders`` into ``inbox``: receiver -> {input port: bag}.
-
-        Half of every simulation's time is spent here, so it is written for speed: no call per
-        value. A bag is the sender's tuple, or a copy of its list, shared by its receivers and
-        never changed; a second sender to the same port makes a ``_Bag`` that later senders
-        extend, so that n senders into one port cost O(n). The receivers of a large fan-out
-        (``_deliver_fanout``) share their inputs mapping while they receive alike: a broadcast to
-        a million cells makes a few mappings, not a million.
-        """
-        tracer = self.tracer
-        check_types = self.check_types
-        outside = OUTSIDE
-        messages = 0
-        for model in senders:
-            out = model.output(model.state)
-            if not out:
-                continue
-            ports = model._out_ports
-            routes = model._routes
-            for port, values in out.items():
-                index = port.index
-                try:
-                    foreign = ports[index] is not port  # a port of no model has index -1
-                except IndexError:
-                    foreign = True
-                if foreign:
-                    self._foreign_port(model, port)
-                if type(values) is not tuple:
-                    if type(values) is not list:
-                        self._not_a_bag(model, port, values)
-                    values = list(values)  # the sender may change its own list in its delta_int
-                count = len(values)
-                if not count:
-                    continue  # an empty bag is no event
-                if check_types:
-                    self._check_values(model, port, values)
-                if tracer is not None:
-                    self._trace_output(t, model, port, values)
-                # The route table: one destination (model, port) in the port's two slots (most
-                # routes), or None and the destinations in a flat sequence of pairs.
-                k = index + index
-                dst = routes[k]
-                if dst is None:
-                    dests = routes[k + 1]
-                    n = len(dests)
-                    if n > _SHARING_ROUTE_SLOTS:
-                        messages += count * _deliver_fanout(dests, values, inbox)
-                        continue
-                    if not n:
-                        continue
-                    dst = dests[0]
-                    dst_port = dests[1]
-                else:
-                    dst_port = routes[k + 1]
-                    n = 2
-                i = 2
-                while True:
-                    box = inbox.get(dst)
-                    if box is None:
-                        inbox[dst] = {dst_port: values}
-                    elif type(box) is _SharedInputs:
-                        inbox[dst] = _extended_inputs(box, dst_port, values)
-                    else:
-                        _merge(box, dst_port, values)
-                    if dst is not outside:
-                        messages += count
-                    if i == n:
-                        break
-                    dst = dests[i]
-                    dst_port = dests[i + 1]
-                    i += 2
-        self._messages += messages
+        """Deliver the outputs of ``senders`` into ``inbox`` (``collect``)."""
+        trace_output = None
+        if self.tracer is not None:
+            trace_output = functools.partial(self._trace_output, t)
+        value_types = self._value_types if self.check_types else None
+        self._messages += collect(senders, None, inbox, value_types, trace_output)
 
     def _transition(self, inbox: dict[Any, Any], t: float, given: _Given | None = None) -> list[Atomic]:
         """Every model in ``inbox`` takes its transition at ``t`` and is scheduled; returns the
@@ -704,25 +775,6 @@ class Simulator:
             )
 
     # -- errors found while stepping -----------------------------------------------------------
-    @staticmethod
-    def _foreign_port(model: Atomic, port: Any) -> None:
-        raise SimulationError(f"model {model.path!r} output on {port!r}, which is not one of its output ports")
-
-    @staticmethod
-    def _not_a_bag(model: Atomic, port: Port, values: Any) -> None:
-        raise SimulationError(
-            f"model {model.path!r} output {values!r} on {port.name!r}: expected a list or tuple of values"
-        )
-
-    def _check_values(self, sender: Any, port: Port, values: Any) -> None:
-        for value_type, path in self._value_types.get((id(sender), port.index), ()):
-            for value in values:
-                if not isinstance(value, value_type):
-                    what = "input" if sender is self._root_inputs else f"model {sender.path!r} output"
-                    raise SimulationError(
-                        f"{what} {value!r} on {port.name!r}: expected {type_name(value_type)}, on the route {path}"
-                    )
-
     @staticmethod
     def _no_state(model: Atomic) -> None:
         raise ModelError(
