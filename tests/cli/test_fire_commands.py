@@ -39,6 +39,16 @@ def test_table(capsys: pytest.CaptureFixture[str]) -> None:
     assert "0.2604 m/s" in out and "1.306" in out and "NW" in out
 
 
+def test_table_columns_hold_delays_of_a_fuel_near_extinction(capsys: pytest.CaptureFixture[str]) -> None:
+    # 1e-13 below FM8's extinction moisture the delays are ~1e15 s: printed with two decimals they ran into
+    # the column before. Every row must still split into its seven fields.
+    m = "0.2999999999999"
+    assert main(["rothermel", "--fuel", "8", "--m1h", m, "--m10h", m, "--m100h", m, "--wind", "0"]) == 0
+    rows = [line.split() for line in capsys.readouterr().out.splitlines() if line.startswith(("N", "S", "E", "W"))]
+    assert len(rows) == 8 and all(len(row) == 7 for row in rows)
+    assert all(float(row[6]) > 1e12 for row in rows)
+
+
 def test_nonburnable_delays_are_null(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["rothermel", "--fuel", "98", "--m1h", "0.03", "--wind", "1", "--json"]) == 0
     report = json.loads(capsys.readouterr().out)
