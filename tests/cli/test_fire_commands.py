@@ -40,9 +40,9 @@ def test_table(capsys: pytest.CaptureFixture[str]) -> None:
 
 
 def test_table_columns_hold_delays_of_a_fuel_near_extinction(capsys: pytest.CaptureFixture[str]) -> None:
-    # 1e-13 below FM8's extinction moisture the delays are ~1e15 s: printed with two decimals they ran into
+    # 1e-15 below FM8's extinction moisture the delays are ~1e17 s: printed with two decimals they ran into
     # the column before. Every row must still split into its seven fields.
-    m = "0.2999999999999"
+    m = "0.299999999999999"
     assert main(["rothermel", "--fuel", "8", "--m1h", m, "--m10h", m, "--m100h", m, "--wind", "0"]) == 0
     rows = [line.split() for line in capsys.readouterr().out.splitlines() if line.startswith(("N", "S", "E", "W"))]
     assert len(rows) == 8 and all(len(row) == 7 for row in rows)
