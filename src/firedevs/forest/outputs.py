@@ -157,14 +157,24 @@ def _umask() -> int:
 
 
 def check_output_dir(out_dir: Path) -> None:
-    """Raise an `OutputError` unless `write_outputs` may write `out_dir` (missing, empty or a previous output)."""
-    if not out_dir.exists():
-        return
-    if not out_dir.is_dir():
-        raise OutputError(f"output directory {str(out_dir)!r} exists and is not a directory")
-    if any(out_dir.iterdir()) and not (out_dir / SUMMARY_FILE).is_file():
-        raise OutputError(f"output directory {str(out_dir)!r} is not empty and holds no {SUMMARY_FILE}, so it "
-                          "is not a previous firedevs output; choose another --out or empty it")  # fmt: skip
+    """Raise an `OutputError` unless `write_outputs` may write `out_dir` (missing, empty or a previous output)
+    and stage it beside itself: its nearest existing ancestor must be a directory one may write into."""
+    out_dir = Path(out_dir)
+    if out_dir.exists():
+        if not out_dir.is_dir():
+            raise OutputError(f"output directory {str(out_dir)!r} exists and is not a directory")
+        if any(out_dir.iterdir()) and not (out_dir / SUMMARY_FILE).is_file():
+            raise OutputError(f"output directory {str(out_dir)!r} is not empty and holds no {SUMMARY_FILE}, so it "
+                              "is not a previous firedevs output; choose another --out or empty it")  # fmt: skip
+    # The files are staged in a sibling of out_dir, created (with any missing parents) in this ancestor.
+    ancestor = out_dir.absolute().parent
+    while not ancestor.exists():
+        ancestor = ancestor.parent
+    if not ancestor.is_dir():
+        raise OutputError(f"cannot write output directory {str(out_dir)!r}: {str(ancestor)!r} is not a directory")
+    if not os.access(ancestor, os.W_OK | os.X_OK):
+        raise OutputError(f"cannot write output directory {str(out_dir)!r}: no permission to create files in "
+                          f"{str(ancestor)!r}")  # fmt: skip
 
 
 def _make_parents(directory: Path) -> list[Path]:
