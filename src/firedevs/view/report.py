@@ -13,6 +13,7 @@ the counts and the curve come from every cell all the same (a histogram of the c
 from __future__ import annotations
 
 import base64
+import contextlib
 import io
 import json
 import math
@@ -116,23 +117,80 @@ def _hex(rgb: tuple[float, ...]) -> str:
 
 def _read_json(path: Path) -> dict:
     try:
-        return json.loads(path.read_text())
+        document = json.loads(path.read_text())
     except (OSError, ValueError) as error:
         raise ViewError(f"cannot read {str(path)!r}: {error}") from None
+    if not isinstance(document, dict):
+        raise ViewError(f"{str(path)!r}: expected a JSON object, got {type(document).__name__}")
+    return document
+
+
+# The figures of a run's summary.json that the page needs: each a number (None: not measured, where allowed).
+_RUN_NUMBERS = ("end_time_s", "wall_s", "simulate_s", "build_s", "peak_rss_mib")
+
+
+def _summary_number(path: Path, summary: dict, key: str, *, optional: bool = False) -> float | None:
+    value = summary.get(key)
+    if value is None and optional and key in summary:
+        return None
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value < 0:
+        raise ViewError(f"{str(path)!r}: {key}: expected a finite number >= 0"
+                        f"{' or null' if optional else ''}, got {value!r}{'' if key in summary else ' (missing)'}")  # fmt: skip
+    return value
+
+
+def _summary_form(path: Path, summary: dict) -> Form:
+    try:
+        return Form(summary.get("form"))
+    except ValueError:
+        raise ViewError(f"{str(path)!r}: form: expected one of {', '.join(form.value for form in Form)}, "
+                        f"got {summary.get('form')!r}") from None  # fmt: skip
+
+
+def _summary_count(path: Path, summary: dict, key: str) -> int:
+    value = summary.get(key)
+    if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+        raise ViewError(f"{str(path)!r}: {key}: expected a whole number >= 0, got {value!r}")
+    return value
+
+
+def _require_files(out_dir: Path, names: tuple[str, ...]) -> None:
+    """Every file of `names` is in `out_dir`: a run's output that lost one is named as such."""
+    missing = [name for name in names if not (out_dir / name).is_file()]
+    if missing:
+        raise ViewError(f"{str(out_dir)!r} lacks {', '.join(missing)}: not a complete firedevs output")
+
+
+def _arrival_times(out_dir: Path, scenario: Scenario) -> tuple[np.ndarray, GeoReference]:
+    """arrival_time.tif, checked against the scenario beside it: its grid's shape, times >= 0 or NaN."""
+    path = out_dir / ARRIVAL_TIME_FILE
+    arrival, georef = read_raster(path, "arrival time")
+    expected = (scenario.grid.rows, scenario.grid.cols)
+    if arrival.shape != expected:
+        raise ViewError(f"{str(path)!r}: {arrival.shape[0]} x {arrival.shape[1]} cells, but its {SCENARIO_FILE} "
+                        f"has a grid of {expected[0]} x {expected[1]}")  # fmt: skip
+    bad = ~np.isnan(arrival) & ~(np.isfinite(arrival) & (arrival >= 0.0))
+    if np.any(bad):
+        row, col = np.unravel_index(int(np.argmax(bad)), bad.shape)
+        raise ViewError(f"{str(path)!r}: {int(np.count_nonzero(bad))} cell(s) hold no arrival time (expected a "
+                        f"finite time >= 0 s, or NaN), first {float(arrival[row, col])!r} at row {row}, col {col}")  # fmt: skip
+    return arrival, georef
 
 
 def _load_run(out_dir: Path) -> tuple[FireResult, GeoReference, str]:
     """The run of a `firedevs run` directory, from its files: scenario, arrival times, figures; the
     georeference of its rasters; the scenario's text."""
-    summary = _read_json(out_dir / SUMMARY_FILE)
+    _require_files(out_dir, (SUMMARY_FILE, SCENARIO_FILE, ARRIVAL_TIME_FILE))
+    summary_path = out_dir / SUMMARY_FILE
+    summary = _read_json(summary_path)
     scenario_path = out_dir / SCENARIO_FILE
     scenario = load_scenario(scenario_path)
-    arrival, georef = read_raster(out_dir / ARRIVAL_TIME_FILE, "arrival time")
+    arrival, georef = _arrival_times(out_dir, scenario)
+    numbers = {key: _summary_number(summary_path, summary, key) for key in _RUN_NUMBERS}
     result = FireResult(
-        scenario=scenario, form=Form(summary["form"]), arrival_time_s=arrival, snapshots={},
-        end_time_s=float(summary["end_time_s"]), ignited_cells=int(summary["ignited_cells"]),
-        wall_s=float(summary["wall_s"]), simulate_s=float(summary["simulate_s"]), build_s=float(summary["build_s"]),
-        peak_rss_mib=float(summary["peak_rss_mib"]), model_bytes=summary.get("model_bytes"),
+        scenario=scenario, form=_summary_form(summary_path, summary), arrival_time_s=arrival, snapshots={},
+        ignited_cells=_summary_count(summary_path, summary, "ignited_cells"), **numbers,
+        model_bytes=_summary_number(summary_path, summary, "model_bytes", optional=True),
     )  # fmt: skip
     return result, georef, scenario_path.read_text()
 
@@ -181,16 +239,22 @@ def _perimeters(out_dir: Path, georef: GeoReference, block: int) -> list[dict[st
         return []
     a, _, c, _, e, f = georef.transform
     found = []
-    for feature in _read_json(path).get("features", []):
-        geometry = feature.get("geometry") or {}
-        polygons = geometry.get("coordinates", [])
-        if geometry.get("type") == "Polygon":
-            polygons = [polygons]
-        rings = [[[round((x - c) / a / block, 3), round((y - f) / e / block, 3)] for x, y, *_ in ring]
-                 for polygon in polygons for ring in polygon]  # fmt: skip
-        properties = feature.get("properties", {})
-        found.append({"time_s": properties.get("time_s"), "burned_ha": properties.get("burned_ha"),
-                      "final": bool(properties.get("final")), "rings": rings})  # fmt: skip
+    document = _read_json(path)
+    try:
+        for feature in document.get("features", []):
+            geometry = feature.get("geometry") or {}
+            polygons = geometry.get("coordinates", [])
+            if geometry.get("type") == "Polygon":
+                polygons = [polygons]
+            rings = [[[round((float(x) - c) / a / block, 3), round((float(y) - f) / e / block, 3)] for x, y, *_ in ring]
+                     for polygon in polygons for ring in polygon]  # fmt: skip
+            properties = feature.get("properties", {})
+            found.append({"time_s": properties.get("time_s"), "burned_ha": properties.get("burned_ha"),
+                          "final": bool(properties.get("final")), "rings": rings})  # fmt: skip
+    except (AttributeError, TypeError, ValueError):
+        # A feature that is not an object, coordinates that are not rings of [x, y] numbers.
+        raise ViewError(f"{str(path)!r}: expected a GeoJSON FeatureCollection of Polygon or MultiPolygon "
+                        f"features, as firedevs run writes it; feature {len(found) + 1} is not one") from None  # fmt: skip
     return found
 
 
@@ -278,6 +342,7 @@ def ensemble_page_data(out_dir: Path) -> dict[str, object]:
     """What the ensemble page shows: the burn probability map with its colour bar, the ensemble's figures."""
     from firedevs.ensemble.outputs import colours
 
+    _require_files(out_dir, (SUMMARY_FILE, SCENARIO_FILE, _ENSEMBLE_PROBABILITY_FILE))
     summary = _read_json(out_dir / SUMMARY_FILE)
     probability, georef = read_raster(out_dir / _ENSEMBLE_PROBABILITY_FILE, "burn probability")
     scenario_text = (out_dir / SCENARIO_FILE).read_text()
@@ -319,25 +384,37 @@ def render_page(data: dict[str, object]) -> str:
     return re.sub(r"\{\{(\w+)\}\}", lambda match: parts[match.group(1)], _static("report.html"))
 
 
-def _write(page: str, out: Path) -> Path:
+def check_page_path(out: str | Path) -> Path:
+    """Raise a `ViewError` unless a page can be written at `out`: not a directory, in an existing directory."""
     out = Path(out)
+    if out.is_dir():
+        raise ViewError(f"cannot write the page {str(out)!r}: it is a directory; give a file name (report.html)")
+    if not out.absolute().parent.is_dir():
+        raise ViewError(f"cannot write the page {str(out)!r}: {str(out.absolute().parent)!r} is not a directory")
+    return out
+
+
+def _write(page: str, out: Path) -> Path:
+    out = check_page_path(out)
     temporary = out.with_name(f".{out.name}.partial")
     try:
         temporary.write_text(page, encoding="utf-8")
         temporary.replace(out)
     except OSError as error:
-        temporary.unlink(missing_ok=True)
+        with contextlib.suppress(OSError):
+            temporary.unlink(missing_ok=True)
         raise ViewError(f"cannot write {str(out)!r}: {error}") from None
     return out
 
 
-def _form_run(directory: Path, form: Form) -> FormRun:
-    summary = _read_json(directory / SUMMARY_FILE)
-    arrival, _ = read_raster(directory / ARRIVAL_TIME_FILE, "arrival time")
-    return FormRun(form=form, arrival_time_s=arrival, wall_s=summary["wall_s"], simulate_s=summary["simulate_s"],
-                   build_s=summary["build_s"], peak_rss_mib=summary["peak_rss_mib"],
-                   bytes_per_cell=summary["bytes_per_cell"], ignited_cells=summary["ignited_cells"],
-                   end_time_s=summary["end_time_s"])  # fmt: skip
+def _form_run(directory: Path, form: Form, scenario: Scenario) -> FormRun:
+    _require_files(directory, (SUMMARY_FILE, ARRIVAL_TIME_FILE))
+    path = directory / SUMMARY_FILE
+    summary = _read_json(path)
+    arrival, _ = _arrival_times(directory, scenario)
+    return FormRun(form=form, arrival_time_s=arrival, **{key: _summary_number(path, summary, key) for key in _RUN_NUMBERS},
+                   bytes_per_cell=_summary_number(path, summary, "bytes_per_cell", optional=True),
+                   ignited_cells=_summary_count(path, summary, "ignited_cells"))  # fmt: skip
 
 
 def write_report(out_dir: str | Path, out: str | Path | None = None) -> Path:
@@ -347,13 +424,18 @@ def write_report(out_dir: str | Path, out: str | Path | None = None) -> Path:
     out_dir = Path(out_dir)
     target = Path(out) if out is not None else out_dir / REPORT_FILE
     if (out_dir / _ENSEMBLE_PROBABILITY_FILE).is_file():
+        check_page_path(target)
         data = ensemble_page_data(out_dir)
     elif (out_dir / ARRIVAL_TIME_FILE).is_file() and (out_dir / SUMMARY_FILE).is_file():
+        check_page_path(target)
         data = run_page_data(out_dir)
     elif all((out_dir / form.value / ARRIVAL_TIME_FILE).is_file() for form in _COMPARE_FORMS):
+        check_page_path(target)
+        _require_files(out_dir / Form.ATOMIC.value, (SCENARIO_FILE,))
         scenario_path = out_dir / Form.ATOMIC.value / SCENARIO_FILE
-        runs = [_form_run(out_dir / form.value, form) for form in _COMPARE_FORMS]
-        data = compare_page_data(load_scenario(scenario_path), scenario_path.read_text(), *runs)
+        scenario = load_scenario(scenario_path)
+        runs = [_form_run(out_dir / form.value, form, scenario) for form in _COMPARE_FORMS]
+        data = compare_page_data(scenario, scenario_path.read_text(), *runs)
     else:
         raise ViewError(f"{str(out_dir)!r} is not an output of firedevs run or ensemble (no {ARRIVAL_TIME_FILE} or "
                         f"{_ENSEMBLE_PROBABILITY_FILE} with a {SUMMARY_FILE}), nor a comparison (coupled/ and "
