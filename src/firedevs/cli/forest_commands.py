@@ -188,8 +188,12 @@ def _ratio(numerator: float | None, denominator: float | None) -> float | None:
 
 
 def _compare(args: argparse.Namespace) -> int:
-    # A bad scenario fails here, before any worker starts.
+    # A bad scenario or page path fails here, before any worker starts.
     scenario = with_neighbourhood(load_scenario(args.scenario), args.neighbourhood)
+    if args.view is not None:
+        from firedevs.view.report import check_page_path
+
+        check_page_path(args.view)
     runs: dict[Form, FormRun] = {}
     with tempfile.TemporaryDirectory(prefix="firedevs-compare-") as temporary:
         root = Path(temporary)
