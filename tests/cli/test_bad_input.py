@@ -28,3 +28,11 @@ def test_compare_refuses_a_bad_page_path_before_its_workers(
     assert main(["compare", "paper-60", "--view", str(target)]) == 2
     error = capsys.readouterr().err
     assert f"cannot write the page {str(target)!r}" in error and "Traceback" not in error
+
+
+def test_rothermel_refuses_an_overflowing_length_to_breadth(capsys: pytest.CaptureFixture[str]) -> None:
+    # Was "rates_mps: must be a finite number, got nan", after numpy's overflow warnings.
+    command = ["rothermel", "--fuel", "1", "--m1h", "0.03", "--wind", "1", "--lw"]
+    assert main([*command, "1e300"]) == 2
+    assert capsys.readouterr().err.strip() == "firedevs: error: --lw: must be in [1, 1000], got 1e+300"
+    assert main([*command, "1000"]) == 0  # the bound itself is a ratio

@@ -29,6 +29,10 @@ Array = NDArray[np.float64]
 # behave caps the surface-fire length-to-breadth ratio at 8 (behave FireSize); the spec's eq. 3 has no cap
 # but exceeds 8 above about 8.5 m/s of effective wind, far outside the data it was fitted to.
 DEFAULT_MAX_LENGTH_TO_BREADTH = 8.0
+# The largest length-to-breadth ratio an override or cap may give: an ellipse 1,000 times longer than broad is
+# already a line (its backing rate is 2.5e-7 of its head rate, eq. 1 at theta = 180 deg); far beyond, eq. 2's
+# lw^2 overflows (lw > 1.3e154) and the rates become NaN.
+MAX_LENGTH_TO_BREADTH = 1000.0
 # Flame residence time t_r = 384 / sigma minutes, sigma the fuel bed's characteristic SAV in 1/ft (Anderson
 # 1969, USDA FS Research Paper INT-69; used by Rothermel 1972 and Albini 1976 for the heat per unit area
 # H_A = I_R t_r and Byram's fireline intensity I_B = H_A R).
@@ -89,9 +93,9 @@ class SpreadOptions:
                     "wind_adjustment_factor", "applies to a 20-ft or 10-m wind, but the wind is already midflame"
                 )
         if self.max_length_to_breadth is not None:
-            checked("max_length_to_breadth", self.max_length_to_breadth, low=1.0)
+            checked("max_length_to_breadth", self.max_length_to_breadth, low=1.0, high=MAX_LENGTH_TO_BREADTH)
         if self.length_to_breadth is not None:
-            checked("length_to_breadth", self.length_to_breadth, low=1.0)
+            checked("length_to_breadth", self.length_to_breadth, low=1.0, high=MAX_LENGTH_TO_BREADTH)
 
 
 @dataclass(frozen=True)

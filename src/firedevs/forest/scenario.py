@@ -35,6 +35,7 @@ from firedevs.fire import (
     WindLimit,
     get_fuel_model,
 )
+from firedevs.fire.spread import MAX_LENGTH_TO_BREADTH
 from firedevs.forest._toml import check_keys, choice, describe, fail, file_path, neighbourhood_at, reason
 from firedevs.gis import NO_FUEL, GeoReference, Landscape, LandscapeSource, SlopeUnits, read_landscape, read_raster
 
@@ -156,7 +157,13 @@ _MAX_SLOPE_DEG = 90.0
 # wind on record is a 113 m/s gust (WMO, Barrow Island 1996), so 150 m/s is beyond any weather.
 _MAX_CELL_SIZE_M = 1.0e6
 _MAX_CELLS = 2**31 - 1
-_MAX_WIND_MPS = 150.0
+MAX_WIND_MPS = 150.0
+# A cell smaller than a millimetre is finer than the fuel particles Rothermel's fuel bed averages over
+# (a 1-h particle of 3,500 1/ft is 0.35 mm thick), and its areas in hectares underflow towards 0.
+_MIN_CELL_SIZE_M = 1.0e-3
+# No fire lasts 300 years (10^10 s); the outputs write times in minutes to thousandths (gis/_ascii.py),
+# which float64 holds exactly up to about 10^12 minutes.
+_MAX_TIME_S = 1.0e10
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -217,12 +224,16 @@ class Scenario:
         _set(self, "weather", _weather(self.weather))
         nonflammable = _cells(self.nonflammable, grid)
         _set(self, "nonflammable", nonflammable)
-        _set(self, "ignitions", _ignitions(self.ignitions, grid, frozenset(nonflammable), self.landscape))
-        until = None if self.until_s is None else _real("[run] until_s", self.until_s, above=0.0)
+        until = None if self.until_s is None else _real("[run] until_s", self.until_s, above=0.0, below=_MAX_TIME_S)
+        _set(self, "ignitions", _ignitions(self.ignitions, grid, frozenset(nonflammable), self.landscape, until))
         _set(self, "until_s", until)
         _set(self, "report_times_s", _report_times(self.report_times_s, until))
         if self.length_to_breadth is not None:
-            _set(self, "length_to_breadth", _real("[run] length_to_breadth", self.length_to_breadth, low=1.0))
+            lw = _real("[run] length_to_breadth", self.length_to_breadth, low=1.0)
+            if lw > MAX_LENGTH_TO_BREADTH:
+                fail("[run] length_to_breadth", f"must be at most {MAX_LENGTH_TO_BREADTH:g} (an ellipse that long is a "
+                                                f"line already), got {lw:g}")  # fmt: skip
+            _set(self, "length_to_breadth", lw)
         _check_spread_options(self)
         _set(self, "neighbourhood", neighbourhood_at("[run] neighbourhood", self.neighbourhood))
         if self.ensemble is not None:
@@ -316,6 +327,8 @@ def _grid(grid: object) -> Grid:
         cols=_integer("[grid] cols", grid.cols, low=1),
         cell_size_m=_real("[grid] cell_size_m", grid.cell_size_m, above=0.0, below=_MAX_CELL_SIZE_M),
     )
+    if checked.cell_size_m < _MIN_CELL_SIZE_M:
+        fail("[grid] cell_size_m", f"must be at least {_MIN_CELL_SIZE_M:g} m (a millimetre), got {checked.cell_size_m:g}")
     if checked.rows * checked.cols > _MAX_CELLS:
         fail("[grid]", f"rows x cols must be at most {_MAX_CELLS:,} cells, got {checked.rows * checked.cols:,}")
     return checked
@@ -394,7 +407,7 @@ def _weather(entries: object) -> tuple[WeatherEntry, ...]:
     stream = []
     for number, entry in enumerate(_entries("[[weather]]", entries, WeatherEntry), start=1):
         where = f"[[weather]] {number}"
-        time = _real(f"{where}: time_s", entry.time_s, low=0.0)
+        time = _real(f"{where}: time_s", entry.time_s, low=0.0, below=_MAX_TIME_S)
         if number == 1 and time != 0.0:
             fail(f"{where}: time_s", f"the first weather entry must be at time 0 (the weather in force when "
                                      f"the fire starts), got {time:g}")  # fmt: skip
@@ -403,7 +416,7 @@ def _weather(entries: object) -> tuple[WeatherEntry, ...]:
                                      "weather stream must be sorted by time, strictly increasing")  # fmt: skip
         stream.append(WeatherEntry(
             time_s=time,
-            wind_speed_mps=_real(f"{where}: wind_speed_mps", entry.wind_speed_mps, low=0.0, below=_MAX_WIND_MPS),
+            wind_speed_mps=_real(f"{where}: wind_speed_mps", entry.wind_speed_mps, low=0.0, below=MAX_WIND_MPS),
             wind_from_deg=_angle(f"{where}: wind_from_deg", entry.wind_from_deg),
             moisture=None if entry.moisture is None else _moisture(entry.moisture, f"{where}: moisture"),
         ))  # fmt: skip
@@ -435,7 +448,8 @@ def _cells(cells: object, grid: Grid) -> tuple[tuple[int, int], ...]:
 
 
 def _ignitions(
-    entries: object, grid: Grid, nonflammable: frozenset[tuple[int, int]], landscape: Landscape | None
+    entries: object, grid: Grid, nonflammable: frozenset[tuple[int, int]], landscape: Landscape | None,
+    until_s: float | None,
 ) -> tuple[Ignition, ...]:
     ignitions = []
     for number, entry in enumerate(_entries("[[ignition]]", entries, Ignition), start=1):
@@ -448,7 +462,11 @@ def _ignitions(
         if landscape is not None and landscape.nonflammable_at(row, col):
             fail(where, f"cell (row {row}, col {col}) is nonflammable in the landscape's fuel layer (code "
                         f"{int(landscape.fuel[row, col])}: no data or nonburnable) and cannot be ignited")  # fmt: skip
-        ignitions.append(Ignition(row=row, col=col, time_s=_real(f"{where}: time_s", entry.time_s, low=0.0)))
+        time = _real(f"{where}: time_s", entry.time_s, low=0.0, below=_MAX_TIME_S)
+        if until_s is not None and time > until_s:
+            fail(f"{where}: time_s", f"{time:g} is after [run] until_s = {until_s:g}, so the igniter would never "
+                                     "light it")  # fmt: skip
+        ignitions.append(Ignition(row=row, col=col, time_s=time))
     if not ignitions:
         fail("[[ignition]]", "at least one ignition is required")
     return tuple(ignitions)
@@ -460,7 +478,7 @@ def _report_times(times: object, until_s: float | None) -> tuple[float, ...]:
         fail(where, f"must be an array of times in seconds, got {describe(times)}")
     checked: list[float] = []
     for number, value in enumerate(times, start=1):
-        time = _real(f"{where} {number}", value, low=0.0)
+        time = _real(f"{where} {number}", value, low=0.0, below=_MAX_TIME_S)
         if checked and time <= checked[-1]:
             fail(f"{where} {number}", f"{time:g} is not after the previous {checked[-1]:g}; report times "
                                       "must be sorted and unique")  # fmt: skip
