@@ -11,10 +11,12 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from firedevs.ensemble.sums import EnsembleError
 from firedevs.fire import FuelMoisture
 from firedevs.fire.moisture import MAX_MOISTURE
 from firedevs.forest.scenario import (
     DEFAULT_ENSEMBLE,
+    MAX_WIND_MPS,
     Distribution,
     EnsembleInputs,
     Ignition,
@@ -59,7 +61,8 @@ def _offset(generator: np.random.Generator, spread: InputSpread | None) -> float
 
 
 def draw_inputs(scenario: Scenario, seed: int, run: int) -> RunInputs:
-    """The inputs of run `run`: drawn in a fixed order (wind speed, wind direction, moisture, ignitions)."""
+    """The inputs of run `run`: drawn in a fixed order (wind speed, wind direction, moisture, ignitions);
+    the wind speed first, so that `check_members` can draw it alone."""
     inputs = ensemble_inputs(scenario)
     seed_of_run = run_seed(seed, run)
     generator = np.random.default_rng(seed_of_run)
@@ -95,3 +98,29 @@ def member_scenario(scenario: Scenario, inputs: RunInputs, until_s: float | None
         ignitions = tuple(Ignition(row, col, 0.0) for row, col in inputs.ignition_cells)
     return replace(scenario, weather=weather, moisture=moisture, ignitions=ignitions, until_s=until_s,
                    report_times_s=(), ensemble=None)  # fmt: skip
+
+
+def check_members(scenario: Scenario, seed: int, runs: int, until_s: float | None) -> None:
+    """Raise an `EnsembleError` if a run's scenario would be refused: a drawn wind speed offset that takes a
+    weather entry to `MAX_WIND_MPS` or beyond, or (with the scenario's own ignitions) an ignition after
+    `until_s`.  Checked before the cluster starts, so that no run fails on a worker."""
+    inputs = ensemble_inputs(scenario)
+    if until_s is not None and inputs.ignition is None:
+        late = [(number, ignition) for number, ignition in enumerate(scenario.ignitions, start=1)
+                if ignition.time_s > until_s]  # fmt: skip
+        if late:
+            number, ignition = late[0]
+            raise EnsembleError(f"--until: {until_s:g} s is before [[ignition]] {number}'s time {ignition.time_s:g} s, "
+                                "so that ignition would never be lit")  # fmt: skip
+    spread = inputs.wind_speed_mps
+    if spread is None:
+        return
+    fastest = max(entry.wind_speed_mps for entry in scenario.weather)
+    if spread.distribution is Distribution.UNIFORM and fastest + spread.spread < MAX_WIND_MPS:
+        return  # every uniform offset is below the spread
+    for run in range(runs):
+        offset = _offset(np.random.default_rng(run_seed(seed, run)), spread)
+        if fastest + offset >= MAX_WIND_MPS:
+            raise EnsembleError(f"[ensemble] wind_speed_mps spread: run {run} draws {offset:+.4g} m/s, which takes "
+                                f"the weather's {fastest:g} m/s wind to {fastest + offset:.4g} m/s, not below "
+                                f"{MAX_WIND_MPS:g} m/s; give a smaller spread")  # fmt: skip

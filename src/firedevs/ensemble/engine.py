@@ -19,6 +19,7 @@ import os
 import shutil
 import tempfile
 import time
+import zipfile
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import CancelledError
 from dataclasses import asdict, dataclass
@@ -35,6 +36,9 @@ from firedevs.forest.scenario import Form, Scenario, scenario_to_toml
 #: How long (s) a client waits for a scheduler before it gives up: an unreachable address fails fast.
 CONNECT_TIMEOUT_S = 5
 MANIFEST_FILE = "manifest.json"
+#: Every run's record is kept in memory and in runs.csv, and a million runs already give a burn
+#: probability to within 1e-3 (its standard error sqrt(p (1 - p) / N) is at most 5e-4).
+MAX_RUNS = 1_000_000
 # 1 ha = 10,000 m^2 (NIST SP 811, B.8), as in forest.result.
 _M2_PER_HA = 10_000.0
 
@@ -52,6 +56,8 @@ class EnsemblePlan:
     def __post_init__(self) -> None:
         if isinstance(self.runs, bool) or not isinstance(self.runs, int) or self.runs < 1:
             raise EnsembleError(f"--runs: must be an integer >= 1, got {self.runs!r}")
+        if self.runs > MAX_RUNS:
+            raise EnsembleError(f"--runs: must be at most {MAX_RUNS:,}, got {self.runs:,}")
         if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
             raise EnsembleError(f"--seed: must be an integer >= 0, got {self.seed!r}")
         if self.until_s is not None and not (math.isfinite(self.until_s) and self.until_s > 0.0):
@@ -163,7 +169,13 @@ class Checkpoint:
         self.expected = expected
         path = directory / MANIFEST_FILE
         if path.is_file():
-            stored = json.loads(path.read_text())
+            try:
+                stored = json.loads(path.read_text())
+            except (OSError, ValueError) as error:
+                raise EnsembleError(f"{path}: cannot read the checkpoint's manifest ({error}); remove {directory} "
+                                    "to start afresh") from None  # fmt: skip
+            if not isinstance(stored, dict):
+                raise EnsembleError(f"{path}: expected a JSON object; remove {directory} to start afresh")
             differing = [key for key in expected if stored.get(key) != expected[key]]
             if differing:
                 shown = ", ".join(f"{key} {stored.get(key)!r} (now {expected[key]!r})" if key != "scenario_toml"
@@ -196,18 +208,24 @@ class Checkpoint:
         _write_atomically(self._path(result.batch), lambda stream: np.savez(stream, **arrays))
 
     def read(self, batch: int) -> BatchResult:
-        with np.load(self._path(batch)) as data:
-            sums = PartialSums(int(data["runs"]), int(data["bins"]), data["burned"], data["arrival_sum"],
-                               data["arrival_min_s"], data["arrival_max_s"], data["histogram_keys"],
-                               data["histogram_counts"])  # fmt: skip
-            rows = json.loads(str(data["records"]))
-        records = tuple(
-            RunRecord(RunInputs(**{key: row[key] for key in _RECORD_FIELDS},
-                                ignition_cells=None if row["ignition_cells"] is None else
-                                tuple(tuple(cell) for cell in row["ignition_cells"])),
-                      row["burned_ha"], row["end_time_s"])
-            for row in rows
-        )  # fmt: skip
+        path = self._path(batch)
+        try:
+            with np.load(path) as data:
+                sums = PartialSums(int(data["runs"]), int(data["bins"]), data["burned"], data["arrival_sum"],
+                                   data["arrival_min_s"], data["arrival_max_s"], data["histogram_keys"],
+                                   data["histogram_counts"])  # fmt: skip
+                rows = json.loads(str(data["records"]))
+            records = tuple(
+                RunRecord(RunInputs(**{key: row[key] for key in _RECORD_FIELDS},
+                                    ignition_cells=None if row["ignition_cells"] is None else
+                                    tuple(tuple(cell) for cell in row["ignition_cells"])),
+                          row["burned_ha"], row["end_time_s"])
+                for row in rows
+            )  # fmt: skip
+        except (OSError, ValueError, KeyError, TypeError, zipfile.BadZipFile) as error:
+            # Batch files are written atomically, so this one was damaged after: it cannot be trusted.
+            raise EnsembleError(f"{path}: cannot read this stored batch ({type(error).__name__}: {error}); delete "
+                                "it and run the same command again to recompute it") from None  # fmt: skip
         return BatchResult(batch, sums, records)
 
     def remove(self) -> None:

@@ -15,6 +15,7 @@ import numpy as np
 from PIL import Image, ImageDraw
 
 from firedevs import __version__
+from firedevs.ensemble.draws import check_members
 from firedevs.ensemble.engine import (
     BatchResult,
     Checkpoint,
@@ -167,6 +168,7 @@ def run_ensemble(
     check_output_dir(out_dir)  # refuse now, not after the runs
     if scheduler is None:
         check_workers(workers)
+    check_members(scenario, plan.seed, plan.runs, plan.until_s)  # no run may fail on a worker for its inputs
     checkpoint_path = checkpoint_dir(out_dir)
     if not checkpoint_path.exists() and completed_output(out_dir, scenario, plan):
         return None
