@@ -37,7 +37,7 @@ from firedevs.fire import (
 )
 from firedevs.fire.spread import MAX_LENGTH_TO_BREADTH
 from firedevs.forest._toml import check_keys, choice, describe, fail, file_path, neighbourhood_at, reason
-from firedevs.gis import NO_FUEL, GeoReference, Landscape, LandscapeSource, SlopeUnits, read_landscape, read_raster
+from firedevs.gis import MAX_CELLS, NO_FUEL, GeoReference, Landscape, LandscapeSource, SlopeUnits, read_landscape, read_raster
 
 
 class Form(enum.Enum):
@@ -153,10 +153,9 @@ _MOISTURE_KEYS = ("dead_1h", "dead_10h", "dead_100h", "live_herb", "live_woody")
 _FULL_TURN_DEG = 360.0
 _MAX_SLOPE_DEG = 90.0
 # Bounds that keep a scenario physical and its arithmetic finite: a cell of 1,000 km is no
-# landscape; 2^31 - 1 cells index with int32 and already need some 20 GB; the strongest surface
-# wind on record is a 113 m/s gust (WMO, Barrow Island 1996), so 150 m/s is beyond any weather.
+# landscape; at most firedevs.gis.MAX_CELLS cells; the strongest surface wind on record is a
+# 113 m/s gust (WMO, Barrow Island 1996), so 150 m/s is beyond any weather.
 _MAX_CELL_SIZE_M = 1.0e6
-_MAX_CELLS = 2**31 - 1
 MAX_WIND_MPS = 150.0
 # A cell smaller than a millimetre is finer than the fuel particles Rothermel's fuel bed averages over
 # (a 1-h particle of 3,500 1/ft is 0.35 mm thick), and its areas in hectares underflow towards 0.
@@ -329,8 +328,8 @@ def _grid(grid: object) -> Grid:
     )
     if checked.cell_size_m < _MIN_CELL_SIZE_M:
         fail("[grid] cell_size_m", f"must be at least {_MIN_CELL_SIZE_M:g} m (a millimetre), got {checked.cell_size_m:g}")
-    if checked.rows * checked.cols > _MAX_CELLS:
-        fail("[grid]", f"rows x cols must be at most {_MAX_CELLS:,} cells, got {checked.rows * checked.cols:,}")
+    if checked.rows * checked.cols > MAX_CELLS:
+        fail("[grid]", f"rows x cols must be at most {MAX_CELLS:,} cells, got {checked.rows * checked.cols:,}")
     return checked
 
 

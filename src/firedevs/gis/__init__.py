@@ -5,7 +5,7 @@ The only package of firedevs that imports rasterio (and the vector stack: pyogri
 """
 
 from firedevs.gis._ascii import ASCII_NODATA, AsciiGrid, read_ascii_grid, write_ascii_grid
-from firedevs.gis._landscape import NO_FUEL, NONBURNABLE_CODES, GeoReference, Landscape, LandscapeSource, SlopeUnits
+from firedevs.gis._landscape import MAX_CELLS, NO_FUEL, NONBURNABLE_CODES, GeoReference, Landscape, LandscapeSource, SlopeUnits
 from firedevs.gis._raster import (
     lcp_latitude_deg,
     read_geotiff_landscape,
@@ -35,6 +35,7 @@ __all__ = [
     "read_ascii_grid",
     "write_ascii_grid",
     "write_polygons_geojson",
+    "MAX_CELLS",
     "NO_FUEL",
     "NONBURNABLE_CODES",
     "FarsiteFeature",

@@ -20,6 +20,8 @@ from firedevs.errors import InvalidInputError
 NO_FUEL = -1
 #: The standard nonburnable fuel codes (Scott and Burgan 2005: NB1-NB9 are 91-99).
 NONBURNABLE_CODES = range(91, 100)
+#: The most cells a landscape may have: 2^31 - 1 index with int32, and already need some 20 GB.
+MAX_CELLS = 2**31 - 1
 
 
 class SlopeUnits(enum.Enum):

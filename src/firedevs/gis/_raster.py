@@ -27,9 +27,12 @@ from firedevs import units
 from firedevs.errors import DataFileError, InvalidInputError
 from firedevs.fire import FUEL_MODELS
 from firedevs.fire.fuel_models import known_fuel_codes
-from firedevs.gis._landscape import NO_FUEL, GeoReference, Landscape, LandscapeSource, SlopeUnits
+from firedevs.gis._landscape import MAX_CELLS, NO_FUEL, GeoReference, Landscape, LandscapeSource, SlopeUnits
 
 _MAX_SLOPE_DEG = 90.0
+# A percent slope must stay below 90 degrees once converted (1e18 % rounds to 90.0 in float64, and inf is
+# 90): 10^6 % is 89.994 degrees, steeper than a metre-cell DEM's vertical kilometre cliff (10^5 %).
+_MAX_SLOPE_PERCENT = 1.0e6
 _FULL_TURN_DEG = 360.0
 # LANDFIRE's aspect of a flat cell (LANDFIRE data dictionary, "Aspect": -1 = flat).
 _FLAT_ASPECT = -1
@@ -73,8 +76,7 @@ def _read_band(path: Path, layer: str, band: int | None = None) -> _Layer:
     """Band `band` of `path` (the only band when None), with its nodata mask."""
     path = Path(path)
     where = _where(path, layer)
-    if not path.is_file():
-        raise DataFileError(f"{where}: no such file")
+    _check_is_file(where, path)
     try:
         with warnings.catch_warnings():
             # A file without a transform is refused below, with a clearer message than rasterio's warning.
@@ -84,6 +86,10 @@ def _read_band(path: Path, layer: str, band: int | None = None) -> _Layer:
                     if dataset.count != 1:
                         raise DataFileError(f"{where}: expected one band, found {dataset.count}")
                     band = 1
+                # Before reading: a small compressed file may unpack to more memory than there is.
+                if dataset.width * dataset.height > MAX_CELLS:
+                    raise DataFileError(f"{where}: {dataset.height:,} x {dataset.width:,} cells, more than the "
+                                        f"{MAX_CELLS:,} a landscape may have")  # fmt: skip
                 values = dataset.read(band)
                 nodata_value = dataset.nodatavals[band - 1]
                 transform, crs = dataset.transform, dataset.crs
@@ -104,6 +110,13 @@ def _read_band(path: Path, layer: str, band: int | None = None) -> _Layer:
             raise DataFileError(f"{where}: {_count_and_first(undeclared, transform)} NaN but NaN is not the "
                                 "layer's nodata value")  # fmt: skip
     return _Layer(layer, path, values, nodata, transform, crs)
+
+
+def _check_is_file(where: str, path: Path) -> None:
+    if path.is_dir():
+        raise DataFileError(f"{where}: is a directory, not a file")
+    if not path.is_file():
+        raise DataFileError(f"{where}: no such file")
 
 
 def _check_transform(where: str, transform: Affine, crs: object) -> None:
@@ -169,17 +182,20 @@ def _fuel_codes(layer: _Layer, nodata: np.ndarray) -> np.ndarray:
     values = layer.values
     if values.dtype.kind == "f":
         valid = values[~nodata]
+        # An infinity equals its rounding: it is reported among the unknown codes below, as itself.
         if not np.all(valid == np.round(valid)):
             raise DataFileError(f"{where}: fuel codes must be whole numbers, found fractional values")
-        values = np.where(nodata, 0, values).astype(np.int32)
     elif values.dtype.kind not in "iu":
         raise DataFileError(f"{where}: fuel codes must be integers, got {values.dtype}")
+    # In the layer's own type, before any conversion (a float code of 1e20 or inf has no int32).
     unknown = ~np.isin(values, _KNOWN_FUEL_CODES) & ~nodata
     if np.any(unknown):
         codes = np.unique(values[unknown])
-        listed = ", ".join(str(code) for code in codes[:10]) + (", ..." if codes.size > 10 else "")
+        listed = ", ".join(f"{code:g}" for code in codes[:10].tolist()) + (", ..." if codes.size > 10 else "")
         raise DataFileError(f"{where}: {_count_and_first(unknown, layer.transform)} not a fuel model (codes "
                             f"{listed}; known: {known_fuel_codes()})")  # fmt: skip
+    if values.dtype.kind == "f":
+        values = np.where(nodata, 0, values).astype(np.int32)
     # A code of NO_FUEL (-1) must fit: uint8 and uint16 layers widen to the smallest signed type that holds them.
     fuel = values.astype(np.result_type(values.dtype, np.int8), copy=False)
     fuel[nodata] = NO_FUEL
@@ -219,7 +235,12 @@ def _landscape(
     if slope_units is SlopeUnits.DEGREES:
         _check_range(slope, nodata, 0.0, _MAX_SLOPE_DEG, "[0, 90) degrees")
     else:
-        _check_range(slope, nodata, 0.0, None, "slopes >= 0 percent")
+        _check_range(slope, nodata, 0.0, _MAX_SLOPE_PERCENT, f"slopes >= 0 percent and below {_MAX_SLOPE_PERCENT:g}")
+    if elevation is not None and elevation.values.dtype.kind == "f":
+        infinite = np.isinf(elevation.values) & ~nodata  # NaN was refused on reading, unless it is nodata
+        if np.any(infinite):
+            raise DataFileError(f"{_where(elevation.path, elevation.name)}: {_count_and_first(infinite, elevation.transform)} "
+                                "infinite; expected finite elevations in metres (or the layer's nodata value)")  # fmt: skip
     _check_range(aspect, nodata, 0.0, _FULL_TURN_DEG, "[0, 360] degrees (or -1: flat)", high_inclusive=True,
                  allow=_FLAT_ASPECT)  # fmt: skip
     fuel_codes = _fuel_codes(fuel, nodata)
@@ -262,8 +283,7 @@ def read_lcp(path: str | os.PathLike[str]) -> Landscape:
     source = LandscapeSource(lcp=Path(path))
     path = source.lcp
     where = f"LCP file {str(path)!r}"
-    if not path.is_file():
-        raise DataFileError(f"{where}: no such file")
+    _check_is_file(where, path)
     try:
         with rasterio.open(path) as dataset:
             driver, descriptions, linear_unit = dataset.driver, dataset.descriptions, dataset.tags().get("LINEAR_UNIT")
