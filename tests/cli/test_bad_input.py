@@ -36,3 +36,37 @@ def test_rothermel_refuses_an_overflowing_length_to_breadth(capsys: pytest.Captu
     assert main([*command, "1e300"]) == 2
     assert capsys.readouterr().err.strip() == "firedevs: error: --lw: must be in [1, 1000], got 1e+300"
     assert main([*command, "1000"]) == 0  # the bound itself is a ratio
+
+
+def test_memory_lower_bounds_refuse_only_beyond_the_memory_given() -> None:
+    from firedevs.cli._memory import MIN_BYTES_PER_CELL, check_memory
+    from firedevs.errors import InvalidInputError
+    from firedevs.forest.scenario import BUILTIN_SCENARIOS, Form
+
+    scenario = BUILTIN_SCENARIOS["paper-60"]  # 3,600 cells
+    for form in Form:
+        needed = int(scenario.cells * MIN_BYTES_PER_CELL[form])
+        check_memory(scenario, form, needed)  # exactly enough
+        check_memory(scenario, form, None)  # unknown: nothing to check
+        with pytest.raises(InvalidInputError, match=rf"3,600 cells need at least .* in the {form.value} form"):
+            check_memory(scenario, form, needed - 1)
+
+
+def test_a_grid_beyond_this_machines_memory_is_refused_before_building(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # Was a model build that the kernel's out-of-memory killer ended part-way (no message, no exit status 2).
+    from firedevs.cli._memory import MIN_BYTES_PER_CELL, available_memory_bytes
+    from firedevs.forest.scenario import BUILTIN_SCENARIOS, Form, scenario_to_toml
+
+    available = available_memory_bytes()
+    if available is None:
+        pytest.skip("this system says nothing of its available memory (no /proc/meminfo)")
+    side = int((available / MIN_BYTES_PER_CELL[Form.COUPLED]) ** 0.5) + 2
+    path = tmp_path / "huge.toml"
+    path.write_text(scenario_to_toml(BUILTIN_SCENARIOS["paper-60"]).replace("rows = 60", f"rows = {side}")
+                    .replace("cols = 60", f"cols = {side}"))  # fmt: skip
+    assert main(["run", str(path), "--form", "coupled", "--quiet", "--out", str(tmp_path / "out")]) == 2
+    error = capsys.readouterr().err
+    assert "need at least" in error and "GiB of memory available; use a smaller grid or the atomic form" in error
+    assert not (tmp_path / "out").exists()

@@ -9,6 +9,7 @@ import os
 import sys
 from pathlib import Path
 
+from firedevs.cli._memory import available_memory_bytes, check_memory
 from firedevs.cli.fire_commands import add_neighbourhood_option
 from firedevs.forest.scenario import BUILTIN_SCENARIOS
 
@@ -55,7 +56,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 def _ensemble(args: argparse.Namespace) -> int:
     from firedevs.cli.forest_commands import with_neighbourhood
     from firedevs.ensemble import EnsembleError, EnsemblePlan, checkpoint_dir, run_ensemble
-    from firedevs.forest.scenario import load_scenario
+    from firedevs.forest.scenario import Form, load_scenario
 
     if args.scheduler is not None and args.workers is not None:
         raise EnsembleError("--workers: sets the size of a local cluster; an existing one (--scheduler) has its own")
@@ -65,6 +66,7 @@ def _ensemble(args: argparse.Namespace) -> int:
     until = args.until
     plan_check = EnsemblePlan(args.runs, args.seed, until, args.batch)
     scenario = with_neighbourhood(load_scenario(args.scenario), args.neighbourhood)
+    check_memory(scenario, Form.ATOMIC, available_memory_bytes())  # one run at least, on one worker
     plan = EnsemblePlan(plan_check.runs, plan_check.seed, until if until is not None else scenario.until_s, args.batch)
     out_dir = args.out if args.out is not None else DEFAULT_OUT_ROOT / f"{scenario.name}-ensemble"
     workers = _default_workers() if args.workers is None else args.workers

@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
+from firedevs.cli._memory import available_memory_bytes, check_memory
 from firedevs.cli._progress import progress_bar
 from firedevs.cli.fire_commands import add_neighbourhood_option
 from firedevs.errors import InvalidInputError
@@ -119,6 +120,7 @@ def _run(args: argparse.Namespace) -> int:
         print(f"firedevs: warning: {warning}", file=sys.stderr)
     out_dir = args.out if args.out is not None else DEFAULT_OUT_ROOT / f"{scenario.name}-{args.form.value}"
     check_output_dir(out_dir)  # refuse now, not after a long simulation
+    check_memory(scenario, args.form, available_memory_bytes())
     with progress_bar(scenario.cells, scenario.until_s, quiet=args.quiet) as progress:
         result = simulate(scenario, args.form, progress=progress)
     # Files first: a closed stdout (`firedevs run | head`) must not cost the run its outputs.
@@ -190,6 +192,7 @@ def _ratio(numerator: float | None, denominator: float | None) -> float | None:
 def _compare(args: argparse.Namespace) -> int:
     # A bad scenario or page path fails here, before any worker starts.
     scenario = with_neighbourhood(load_scenario(args.scenario), args.neighbourhood)
+    check_memory(scenario, Form.COUPLED, available_memory_bytes())  # the larger of the two
     if args.view is not None:
         from firedevs.view.report import check_page_path
 

@@ -1,0 +1,55 @@
+"""A grid too large for this machine's memory is refused before the model is built, instead of the process
+being killed by the kernel's out-of-memory killer part-way (on Linux, memory is promised freely and taken
+only as it is touched, so the allocation that exceeds it does not fail: the process dies later)."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from pathlib import Path
+
+from firedevs.errors import InvalidInputError
+from firedevs.forest.scenario import Form, Scenario
+
+# Lower bounds of the memory a run takes per cell, whatever the neighbourhood and precision.  Atomic form:
+# the result's float64 arrival times (8 B) and the model's one slot per cell (4 B in float32).  Coupled form:
+# one atomic model per cell with its ports and couplings, measured at 785 to 1,228 B/cell
+# (docs/performance.md); half of the least, so that trims of the coupled form keep it a lower bound.
+MIN_BYTES_PER_CELL: Mapping[Form, float] = {Form.ATOMIC: 12.0, Form.COUPLED: 390.0}
+_MEMINFO = Path("/proc/meminfo")
+_CGROUP = Path("/sys/fs/cgroup")
+_KIB = 1024
+
+
+def available_memory_bytes() -> int | None:
+    """The memory this process may still take: Linux's MemAvailable, or the cgroup's limit left if smaller;
+    None where neither is known (another system)."""
+    found = []
+    try:
+        for line in _MEMINFO.read_text().splitlines():
+            if line.startswith("MemAvailable:"):
+                found.append(int(line.split()[1]) * _KIB)
+    except (OSError, ValueError, IndexError):
+        pass
+    try:
+        limit = (_CGROUP / "memory.max").read_text().strip()
+        if limit != "max":
+            found.append(int(limit) - int((_CGROUP / "memory.current").read_text()))
+    except (OSError, ValueError):
+        pass
+    return min(found) if found else None
+
+
+def check_memory(scenario: Scenario, form: Form, available_bytes: int | None) -> None:
+    """Raise an `InvalidInputError` when even the least memory `form` takes on `scenario`'s grid exceeds
+    `available_bytes` (None: unknown, nothing is checked)."""
+    if available_bytes is None:
+        return
+    needed = scenario.cells * MIN_BYTES_PER_CELL[form]
+    if needed > available_bytes:
+        grid = scenario.grid
+        raise InvalidInputError(
+            f"scenario {scenario.name!r}: {grid.rows:,} x {grid.cols:,} = {scenario.cells:,} cells need at least "
+            f"{needed / 2**30:.1f} GiB in the {form.value} form ({MIN_BYTES_PER_CELL[form]:g} B/cell), more than "
+            f"the {available_bytes / 2**30:.1f} GiB of memory available; use a smaller grid"
+            + (" or the atomic form" if form is Form.COUPLED else "")
+        )
