@@ -48,7 +48,7 @@ def test_memory_lower_bounds_refuse_only_beyond_the_memory_given() -> None:
         needed = int(scenario.cells * MIN_BYTES_PER_CELL[form])
         check_memory(scenario, form, needed)  # exactly enough
         check_memory(scenario, form, None)  # unknown: nothing to check
-        with pytest.raises(InvalidInputError, match=rf"3,600 cells need at least .* in the {form.value} form"):
+        with pytest.raises(InvalidInputError, match=rf"3,600 cells in the {form.value} form .* need at least"):
             check_memory(scenario, form, needed - 1)
 
 
@@ -68,5 +68,17 @@ def test_a_grid_beyond_this_machines_memory_is_refused_before_building(
                     .replace("cols = 60", f"cols = {side}"))  # fmt: skip
     assert main(["run", str(path), "--form", "coupled", "--quiet", "--out", str(tmp_path / "out")]) == 2
     error = capsys.readouterr().err
-    assert "need at least" in error and "GiB of memory available; use a smaller grid or the atomic form" in error
+    assert "cells in the coupled form (390 B/cell) need at least" in error
+    assert "of memory available; use a smaller grid or the atomic form" in error
     assert not (tmp_path / "out").exists()
+
+
+def test_bench_refuses_models_beyond_memory_before_building(capsys: pytest.CaptureFixture[str]) -> None:
+    # Were a hang building 10^16 DEVStone atomics, and a traceback from benchmarks/front.py's own check.
+    assert main(["bench", "devstone", "--model", "HO", "--width", "100000000", "--depth", "100000000"]) == 2
+    error = capsys.readouterr().err
+    assert "DEVStone HO 100000000x100000000: 9,999,999,800,000,002 atomic models (120 B each) need at least" in error
+    assert "building" not in error  # refused before the build began
+    assert main(["bench", "front", "--cells", "100000000000"]) == 2
+    error = capsys.readouterr().err
+    assert "--cells: each must be at most 2,147,483,647, got 100,000,000,000" in error and "Traceback" not in error

@@ -39,17 +39,26 @@ def available_memory_bytes() -> int | None:
     return min(found) if found else None
 
 
+def require_memory(needed_bytes: float, available_bytes: int | None, what: str, advice: str) -> None:
+    """Raise an `InvalidInputError` when `needed_bytes` (a lower bound of what `what` takes) exceeds
+    `available_bytes` (None: unknown, nothing is checked)."""
+    if available_bytes is not None and needed_bytes > available_bytes:
+        raise InvalidInputError(f"{what} need at least {_size(needed_bytes)}, more than the "
+                                f"{_size(available_bytes)} of memory available; {advice}")  # fmt: skip
+
+
+def _size(size_bytes: float) -> str:
+    for unit, scale in (("GiB", 2**30), ("MiB", 2**20)):
+        if size_bytes >= scale:
+            return f"{size_bytes / scale:,.1f} {unit}"
+    return f"{size_bytes / _KIB:,.1f} KiB"
+
+
 def check_memory(scenario: Scenario, form: Form, available_bytes: int | None) -> None:
     """Raise an `InvalidInputError` when even the least memory `form` takes on `scenario`'s grid exceeds
     `available_bytes` (None: unknown, nothing is checked)."""
-    if available_bytes is None:
-        return
-    needed = scenario.cells * MIN_BYTES_PER_CELL[form]
-    if needed > available_bytes:
-        grid = scenario.grid
-        raise InvalidInputError(
-            f"scenario {scenario.name!r}: {grid.rows:,} x {grid.cols:,} = {scenario.cells:,} cells need at least "
-            f"{needed / 2**30:.1f} GiB in the {form.value} form ({MIN_BYTES_PER_CELL[form]:g} B/cell), more than "
-            f"the {available_bytes / 2**30:.1f} GiB of memory available; use a smaller grid"
-            + (" or the atomic form" if form is Form.COUPLED else "")
-        )
+    grid = scenario.grid
+    require_memory(scenario.cells * MIN_BYTES_PER_CELL[form], available_bytes,
+                   f"scenario {scenario.name!r}: {grid.rows:,} x {grid.cols:,} = {scenario.cells:,} cells in the "
+                   f"{form.value} form ({MIN_BYTES_PER_CELL[form]:g} B/cell)",
+                   "use a smaller grid" + (" or the atomic form" if form is Form.COUPLED else ""))  # fmt: skip

@@ -8,7 +8,15 @@ import subprocess
 import sys
 from pathlib import Path
 
+from firedevs.cli._memory import MIN_BYTES_PER_CELL, available_memory_bytes, require_memory
 from firedevs.devs.devstone import DevstoneVariant, expected_counts, run_devstone
+from firedevs.errors import InvalidInputError
+from firedevs.forest.scenario import Form
+from firedevs.gis import MAX_CELLS
+
+# A lower bound of a DEVStone atomic model's memory with its share of the couplings: half the least measured,
+# LI's 247 B per atomic (tracemalloc of build_devstone at 50 x 50; HI 297, HO 383, HOmod 298).
+_MIN_BYTES_PER_DEVSTONE_ATOMIC = 120.0
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -47,6 +55,12 @@ def _front(args: argparse.Namespace) -> int:
         print(f"firedevs: error: --cells: each must be at least 9 (a 3 x 3 grid), got {min(args.cells)}",
               file=sys.stderr)  # fmt: skip
         return 2
+    if args.cells and max(args.cells) > MAX_CELLS:
+        raise InvalidInputError(f"--cells: each must be at most {MAX_CELLS:,}, got {max(args.cells):,}")
+    for cells in args.cells or ():
+        require_memory(cells * MIN_BYTES_PER_CELL[Form.ATOMIC], available_memory_bytes(),
+                       f"--cells {cells:,}: the atomic form's {MIN_BYTES_PER_CELL[Form.ATOMIC]:g} B/cell",
+                       "give fewer cells")  # fmt: skip
     command = [sys.executable, "-m", "benchmarks.front"]
     for cells in args.cells or ():
         command += ["--cells", str(cells)]
@@ -63,9 +77,13 @@ def _devstone(args: argparse.Namespace) -> int:
         from firedevs.devs.closure import close
 
         wrap = close
+    # The closed forms first: they check the sizes, and say how many atomics the model will hold.
+    expected = expected_counts(args.model, args.width, args.depth)
+    require_memory(expected.atomics * _MIN_BYTES_PER_DEVSTONE_ATOMIC, available_memory_bytes(),
+                   f"DEVStone {args.model.value} {args.width}x{args.depth}: {expected.atomics:,} atomic models "
+                   f"({_MIN_BYTES_PER_DEVSTONE_ATOMIC:g} B each)", "give a smaller --width or --depth")  # fmt: skip
     print(f"DEVStone {args.model.value} {args.width}x{args.depth}: building and simulating...", file=sys.stderr)
     result = run_devstone(args.model, args.width, args.depth, args.prep_time, wrap=wrap)
-    expected = expected_counts(args.model, args.width, args.depth)
     agrees = (result.internal_transitions, result.external_transitions, result.events) == (
         expected.internal_transitions,
         expected.external_transitions,
