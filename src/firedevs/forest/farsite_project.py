@@ -125,6 +125,25 @@ def _moisture(project: FarsiteProject, landscape: Landscape) -> tuple[FuelMoistu
     ]
 
 
+def _flammable_ignitions(
+    path: Path, cells: Sequence[tuple[int, int]], landscape: Landscape, barriers: Sequence[tuple[int, int]]
+) -> tuple[list[tuple[int, int]], list[str]]:
+    """The cells an ignition file touches that can burn, and a warning naming those left unlit.
+
+    A polygon's touched cells may reach a road, water or a barrier along its edge, which FARSITE does not
+    ignite either; an ignition with no cell that can burn is an error naming its file."""
+    flammable = ~landscape.nonflammable()
+    blocked = set(barriers)
+    kept = [(int(r), int(c)) for r, c in cells if flammable[r, c] and (int(r), int(c)) not in blocked]
+    unlit = len(cells) - len(kept)
+    if not kept:
+        raise DataFileError(f"{path}: all {len(cells)} cells its features touch are nonflammable (no data, a "
+                            "nonburnable fuel, or a barrier); expected at least one cell that can burn")  # fmt: skip
+    note = [f"{path}: {unlit} of the {len(cells)} cells its features touch are nonflammable (no data, a "
+            "nonburnable fuel, or a barrier) and are not lit"] if unlit else []  # fmt: skip
+    return kept, note
+
+
 def _intervals(start_s: float, end_s: float, longest_s: float) -> list[tuple[float, float]]:
     pieces = max(1, math.ceil((end_s - start_s) / longest_s - 1e-9))
     edges = np.linspace(start_s, end_s, pieces + 1)
@@ -159,7 +178,9 @@ def farsite_scenario(
     cells = ignition_cells(ignition_path, rows=landscape.rows, cols=landscape.cols, georef=landscape.georef,
                            polygon_cells=PolygonCells.TOUCHED)  # fmt: skip
     nonflammable = barrier_cells(barrier_paths, landscape)
+    cells, ignition_note = _flammable_ignitions(ignition_path, cells, landscape, nonflammable)
     initial, warnings = _moisture(project, landscape)
+    warnings += ignition_note
     duration = project.duration_s
     stream = project.weather
     records = stream.records
