@@ -109,6 +109,14 @@ def _read_in_grid_space(path: str | Path, rows: int, cols: int, georef: GeoRefer
         name = _feature_name(path, int(fid))
         if geometry is None or shapely.is_empty(geometry):
             raise DataFileError(f"{name}: expected a geometry, got none")
+        if not np.all(np.isfinite(shapely.get_coordinates(geometry))):
+            # Non-finite before any grid arithmetic: NaN in the file, or points outside the file's CRS's domain
+            # that the reprojection could not place (a GeoJSON file without "crs" is longitude and latitude).
+            note = " (a GeoJSON file without \"crs\" is read as longitude and latitude, RFC 7946)" if (
+                path.suffix.lower() in (".geojson", ".json")) else ""  # fmt: skip
+            raise DataFileError(f"{name}: coordinates that are not finite numbers in the landscape's CRS once read "
+                                f"from the file's CRS {source_crs.to_string()}; expected coordinates in that "
+                                f"CRS{note}")  # fmt: skip
         if not shapely.is_valid(geometry):
             raise DataFileError(f"{name}: invalid geometry ({shapely.is_valid_reason(geometry)})")
         grid_geometry = shapely.transform(geometry, to_grid)
