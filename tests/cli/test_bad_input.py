@@ -43,13 +43,16 @@ def test_memory_lower_bounds_refuse_only_beyond_the_memory_given() -> None:
     from firedevs.errors import InvalidInputError
     from firedevs.forest.scenario import BUILTIN_SCENARIOS, Form
 
-    scenario = BUILTIN_SCENARIOS["paper-60"]  # 3,600 cells
-    for form in Form:
-        needed = int(scenario.cells * MIN_BYTES_PER_CELL[form])
-        check_memory(scenario, form, needed)  # exactly enough
-        check_memory(scenario, form, None)  # unknown: nothing to check
-        with pytest.raises(InvalidInputError, match=rf"3,600 cells in the {form.value} form .* need at least"):
-            check_memory(scenario, form, needed - 1)
+    import dataclasses
+
+    with_maps = BUILTIN_SCENARIOS["paper-60"]  # 3,600 cells, 3 report times
+    for scenario, maps in ((dataclasses.replace(with_maps, report_times_s=()), 0), (with_maps, 3)):
+        for form in Form:
+            needed = int(scenario.cells * (MIN_BYTES_PER_CELL[form] + maps))  # a byte per cell per map
+            check_memory(scenario, form, needed)  # exactly enough
+            check_memory(scenario, form, None)  # unknown: nothing to check
+            with pytest.raises(InvalidInputError, match=rf"3,600 cells in the {form.value} form.* need at least"):
+                check_memory(scenario, form, needed - 1)
 
 
 def test_a_grid_beyond_this_machines_memory_is_refused_before_building(
@@ -68,8 +71,8 @@ def test_a_grid_beyond_this_machines_memory_is_refused_before_building(
                     .replace("cols = 60", f"cols = {side}"))  # fmt: skip
     assert main(["run", str(path), "--form", "coupled", "--quiet", "--out", str(tmp_path / "out")]) == 2
     error = capsys.readouterr().err
-    assert "cells in the coupled form (390 B/cell) need at least" in error
-    assert "of memory available; use a smaller grid or the atomic form" in error
+    assert "cells in the coupled form and 3 report-time maps (393 B/cell) need at least" in error
+    assert "of memory available; use a smaller grid or the atomic form or fewer report times" in error
     assert not (tmp_path / "out").exists()
 
 

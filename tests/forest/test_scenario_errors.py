@@ -57,3 +57,10 @@ def test_run_exits_2_naming_the_file_and_key(tmp_path: Path, capsys: pytest.Capt
     error = capsys.readouterr().err
     assert f"{path}: [[ignition]] 1: time_s: 200 is after [run] until_s = 100" in error
     assert not (tmp_path / "out").exists()
+
+
+def test_more_report_times_than_maps_worth_writing_are_refused() -> None:
+    times = tuple(float(t) for t in range(1, 10_002))
+    with pytest.raises(ScenarioError, match=r"\[run\] report_times_s: at most 10,000 report times"):
+        dataclasses.replace(PAPER, report_times_s=times)
+    assert len(dataclasses.replace(PAPER, report_times_s=times[:10_000]).report_times_s) == 10_000

@@ -58,7 +58,11 @@ def check_memory(scenario: Scenario, form: Form, available_bytes: int | None) ->
     """Raise an `InvalidInputError` when even the least memory `form` takes on `scenario`'s grid exceeds
     `available_bytes` (None: unknown, nothing is checked)."""
     grid = scenario.grid
-    require_memory(scenario.cells * MIN_BYTES_PER_CELL[form], available_bytes,
+    # The run also keeps a map of the cells' phases (one byte per cell) for each report time.
+    per_cell = MIN_BYTES_PER_CELL[form] + len(scenario.report_times_s)
+    maps = f" and {len(scenario.report_times_s):,} report-time maps" if scenario.report_times_s else ""
+    require_memory(scenario.cells * per_cell, available_bytes,
                    f"scenario {scenario.name!r}: {grid.rows:,} x {grid.cols:,} = {scenario.cells:,} cells in the "
-                   f"{form.value} form ({MIN_BYTES_PER_CELL[form]:g} B/cell)",
-                   "use a smaller grid" + (" or the atomic form" if form is Form.COUPLED else ""))  # fmt: skip
+                   f"{form.value} form{maps} ({per_cell:g} B/cell)",
+                   "use a smaller grid" + (" or the atomic form" if form is Form.COUPLED else "")
+                   + (" or fewer report times" if scenario.report_times_s else ""))  # fmt: skip

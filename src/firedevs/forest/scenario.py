@@ -163,6 +163,8 @@ _MIN_CELL_SIZE_M = 1.0e-3
 # No fire lasts 300 years (10^10 s); the outputs write times in minutes to thousandths (gis/_ascii.py),
 # which float64 holds exactly up to about 10^12 minutes.
 _MAX_TIME_S = 1.0e10
+# Each report time is a PNG map and a snapshot in memory: more than a year of hourly maps is no report.
+_MAX_REPORT_TIMES = 10_000
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -477,6 +479,8 @@ def _report_times(times: object, until_s: float | None) -> tuple[float, ...]:
         fail(where, f"must be an array of times in seconds, got {describe(times)}")
     checked: list[float] = []
     for number, value in enumerate(times, start=1):
+        if number > _MAX_REPORT_TIMES:
+            fail(where, f"at most {_MAX_REPORT_TIMES:,} report times (each is a map), got more")
         time = _real(f"{where} {number}", value, low=0.0, below=_MAX_TIME_S)
         if checked and time <= checked[-1]:
             fail(f"{where} {number}", f"{time:g} is not after the previous {checked[-1]:g}; report times "
