@@ -54,3 +54,37 @@ def test_ensemble_refuses_an_out_under_a_file_before_its_cluster(
     captured = capsys.readouterr()
     assert "is not a directory" in captured.err and "Dask" not in captured.err
     assert sorted(path.name for path in tmp_path.iterdir()) == ["afile"]
+
+
+def test_the_working_directory_is_refused_even_when_it_is_a_previous_output(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # Was a run whose replacement failed with EBUSY after the simulation, leaving a '..xxxx.old' directory
+    # inside the previous output.
+    previous = tmp_path / "previous"
+    previous.mkdir()
+    (previous / "summary.json").write_text("{}")
+    monkeypatch.chdir(previous)
+    for given in (".", "..", str(tmp_path)):
+        with pytest.raises(OutputError, match="is the working directory or holds it"):
+            check_output_dir(Path(given))
+    assert sorted(path.name for path in previous.iterdir()) == ["summary.json"]
+
+
+def test_a_path_through_dot_dot_replaces_the_directory_it_names(tmp_path: Path) -> None:
+    # x/old/../old is x/old: its staging sibling must be made in x, not inside x/old.
+    from firedevs.forest.outputs import write_directory
+
+    old = tmp_path / "x" / "old"
+    old.mkdir(parents=True)
+    (old / "summary.json").write_text("{}")
+    (old / "stale.txt").write_text("from the previous run")
+
+    def write_all(staging: Path) -> list[str]:
+        (staging / "summary.json").write_text('{"new": true}')
+        return ["summary.json"]
+
+    write_directory(tmp_path / "x" / "old" / ".." / "old", write_all)
+    assert sorted(path.name for path in (tmp_path / "x").iterdir()) == ["old"]
+    assert sorted(path.name for path in old.iterdir()) == ["summary.json"]
+    assert (old / "summary.json").read_text() == '{"new": true}'

@@ -104,8 +104,9 @@ def write_directory(out_dir: Path, write_all: Callable[[Path], list[str]]) -> li
     `out_dir` may be missing, empty, or a previous firedevs output (it holds summary.json), which is then
     replaced; anything else raises an `OutputError` and nothing is written.
     """
-    out_dir = Path(out_dir)
-    check_output_dir(out_dir)
+    shown = Path(out_dir)
+    check_output_dir(shown)
+    out_dir = Path(os.path.abspath(shown))  # "x/.." is x's parent, whose sibling the staging must be
     created_parents = _make_parents(out_dir.parent)
     staging: Path | None = None
     try:
@@ -121,9 +122,9 @@ def write_directory(out_dir: Path, write_all: Callable[[Path], list[str]]) -> li
         for parent in reversed(created_parents):
             _remove_if_empty(parent)
         if isinstance(error, (OSError, DataFileError)):
-            raise OutputError(f"cannot write the outputs to {str(out_dir)!r}: {error}") from error
+            raise OutputError(f"cannot write the outputs to {str(shown)!r}: {error}") from error
         raise
-    return [out_dir / name for name in names]
+    return [shown / name for name in names]
 
 
 def describe_output(name: str) -> str:
@@ -159,6 +160,11 @@ def _umask() -> int:
 def check_output_dir(out_dir: Path) -> None:
     """Raise an `OutputError` unless `write_outputs` may write `out_dir` (missing, empty or a previous output)
     and stage it beside itself: its nearest existing ancestor must be a directory one may write into."""
+    location = Path(os.path.abspath(out_dir))  # ".." and "." resolved, as the staging sibling needs
+    working = Path.cwd().resolve()
+    if location.parent == location or location.resolve() == working or location.resolve() in working.parents:
+        # It would be renamed aside and replaced while the process stands in it (EBUSY), or be a root.
+        raise OutputError(f"output directory {str(out_dir)!r} is the working directory or holds it; choose another --out")
     out_dir = Path(out_dir)
     if out_dir.exists():
         if not out_dir.is_dir():
