@@ -72,19 +72,20 @@ def test_the_working_directory_is_refused_even_when_it_is_a_previous_output(
 
 
 def test_a_path_through_dot_dot_replaces_the_directory_it_names(tmp_path: Path) -> None:
-    # x/old/../old is x/old: its staging sibling must be made in x, not inside x/old.
+    # x/old/sub/.. is x/old: its staging sibling must be made in x, not inside x/old/sub (whence it could
+    # not be renamed once x/old had been set aside).
     from firedevs.forest.outputs import write_directory
 
     old = tmp_path / "x" / "old"
     old.mkdir(parents=True)
     (old / "summary.json").write_text("{}")
-    (old / "stale.txt").write_text("from the previous run")
+    (old / "sub").mkdir()
 
     def write_all(staging: Path) -> list[str]:
         (staging / "summary.json").write_text('{"new": true}')
         return ["summary.json"]
 
-    write_directory(tmp_path / "x" / "old" / ".." / "old", write_all)
+    write_directory(old / "sub" / "..", write_all)
     assert sorted(path.name for path in (tmp_path / "x").iterdir()) == ["old"]
     assert sorted(path.name for path in old.iterdir()) == ["summary.json"]
     assert (old / "summary.json").read_text() == '{"new": true}'
