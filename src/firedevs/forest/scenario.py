@@ -545,6 +545,10 @@ def _random_ignition(ignition: object, scenario: Scenario) -> RandomIgnition:
         if scenario.landscape is not None and not np.allclose(georef.transform, scenario.georeference().transform,
                                                                rtol=0.0, atol=1e-6 * grid.cell_size_m):  # fmt: skip
             fail(key, f"the raster's grid {georef.transform} is not the landscape's {scenario.georeference().transform}")
+        if scenario.landscape is not None and georef.crs_wkt != scenario.georeference().crs_wkt:
+            # Both WKT strings come from the same reader (firedevs.gis), so one CRS gives one text.
+            fail(key, "the raster's CRS is not the landscape's (the same numbers of its transform would lie "
+                      "elsewhere on the Earth); write the weights on the landscape's grid and CRS")  # fmt: skip
         values = np.where(np.isnan(values), 0.0, values)  # no data: never drawn
         if np.any(values < 0.0) or not np.all(np.isfinite(values)):
             fail(key, "weights must be finite and >= 0 (no data counts as 0)")
