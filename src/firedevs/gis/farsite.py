@@ -477,7 +477,11 @@ def _moisture_lines(path: Path, lines: tuple[tuple[int, str], ...]) -> tuple[Mod
 
 def _fuel_moisture_file(path: Path) -> tuple[ModelMoisture, ...]:
     """A FARSITE ``.fms`` file: one 'model 1h 10h 100h herb woody' line (percent) per fuel model."""
-    return _moisture_lines(path, tuple(_content_lines(path)))
+    lines = tuple(_content_lines(path))
+    if not lines:
+        raise DataFileError(f"{path}: expected fuel moisture lines ('model 1h 10h 100h herb woody', percent), "
+                            "found none")  # fmt: skip
+    return _moisture_lines(path, lines)
 
 
 # --- The inputs file ------------------------------------------------------------------------------------------
