@@ -1,6 +1,6 @@
 """Ensemble inputs that pass the scenario's own checks but would make a run's scenario fail on a Dask
-worker (a drawn wind speed beyond the bound, an --until before an ignition), a damaged checkpoint and an
-absurd --runs: each an `EnsembleError` naming the input, before the cluster starts."""
+worker (a drawn wind speed beyond the bound), a damaged checkpoint and an absurd --runs: each an
+`EnsembleError` naming the input, before the cluster starts."""
 
 from __future__ import annotations
 
@@ -14,7 +14,7 @@ from firedevs.ensemble import EnsembleError, EnsemblePlan, run_ensemble
 from firedevs.ensemble.draws import check_members, draw_inputs, member_scenario
 from firedevs.ensemble.engine import Checkpoint, manifest
 from firedevs.errors import ScenarioError
-from firedevs.forest.scenario import Distribution, EnsembleInputs, Ignition, InputSpread
+from firedevs.forest.scenario import Distribution, EnsembleInputs, InputSpread
 from tests.ensemble.small import SMALL
 
 
@@ -44,20 +44,12 @@ def test_the_check_draws_what_the_runs_draw() -> None:
             refused.append(run)
     assert refused, "a spread of 100 m/s should take some of 40 runs past 150 m/s"
     with pytest.raises(EnsembleError, match=rf"run {refused[0]} draws"):
-        check_members(scenario, 3, 40, scenario.until_s)
-    check_members(scenario, 3, refused[0], scenario.until_s)  # the runs before it pass
+        check_members(scenario, 3, 40)
+    check_members(scenario, 3, refused[0])  # the runs before it pass
 
 
 def test_a_bounded_uniform_spread_is_accepted_without_drawing() -> None:
-    check_members(_with_wind_spread(Distribution.UNIFORM, 100.0), 0, 10**6, None)
-
-
-def test_an_until_before_an_ignition_is_refused() -> None:
-    scenario = dataclasses.replace(SMALL, ignitions=(Ignition(6, 6, 0.0), Ignition(2, 2, 30.0)),
-                                   ensemble=EnsembleInputs())  # fmt: skip
-    with pytest.raises(EnsembleError, match=r"--until: 20 s is before \[\[ignition\]\] 2's time 30 s"):
-        check_members(scenario, 0, 5, 20.0)
-    check_members(scenario, 0, 5, 30.0)
+    check_members(_with_wind_spread(Distribution.UNIFORM, 100.0), 0, 10**6)
 
 
 def test_too_many_runs_are_refused() -> None:

@@ -28,9 +28,6 @@ PAPER = BUILTIN_SCENARIOS["paper-60"]
         ({"until_s": 1e300}, r"\[run\] until_s: must be < 1e\+10"),
         ({"weather": (WeatherEntry(0.0, 1.0, 0.0), WeatherEntry(1e11, 1.0, 0.0))}, r"\[\[weather\]\] 2: time_s: must be < 1e\+10"),
         ({"report_times_s": (1e12,)}, r"\[run\] report_times_s 1: must be < 1e\+10"),
-        # Was a run that burned nothing and said nothing.
-        ({"until_s": 600.0, "report_times_s": (), "ignitions": (Ignition(30, 30, 0.0), Ignition(10, 10, 700.0))},
-         r"\[\[ignition\]\] 2: time_s: 700 is after \[run\] until_s = 600, so the igniter would never light it"),
     ],
 )  # fmt: skip
 def test_refused_with_the_key(change: dict, message: str) -> None:
@@ -38,25 +35,21 @@ def test_refused_with_the_key(change: dict, message: str) -> None:
         dataclasses.replace(PAPER, **change)
 
 
-@pytest.mark.parametrize(
-    "change",
-    [{"length_to_breadth": 1000.0}, {"grid": Grid(60, 60, 1e-3)}, {"until_s": 600.0, "report_times_s": (),
-     "ignitions": (Ignition(30, 30, 600.0),)}, {"until_s": 9.9e9}],
-)  # fmt: skip
+@pytest.mark.parametrize("change", [{"length_to_breadth": 1000.0}, {"grid": Grid(60, 60, 1e-3)}, {"until_s": 9.9e9}])
 def test_the_bounds_themselves_are_accepted(change: dict) -> None:
     # The checks above fail for being beyond the bounds, not for being near them.
     assert scenario_from_dict(tomllib.loads(scenario_to_toml(dataclasses.replace(PAPER, **change)))) is not None
 
 
-def test_run_exits_2_naming_the_file_and_key(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+def test_run_warns_of_an_ignition_after_the_end(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    # Was silent: a run that burned nothing.  Allowed (a scenario may be cut short by until_s), but said.
     path = tmp_path / "late.toml"
-    path.write_text(scenario_to_toml(PAPER).replace("report_times_s = [300.0, 900.0, 1600.0]",
-                                                    "report_times_s = []\nuntil_s = 100.0")
-                    .replace("time_s = 0.0\n\n[run]", "time_s = 200.0\n\n[run]"))  # fmt: skip
-    assert main(["run", str(path), "--quiet", "--out", str(tmp_path / "out")]) == 2
+    path.write_text(scenario_to_toml(dataclasses.replace(PAPER, until_s=100.0, report_times_s=(),
+                                                         ignitions=(Ignition(30, 30, 0.0), Ignition(5, 5, 200.0)))))  # fmt: skip
+    assert main(["run", str(path), "--quiet", "--out", str(tmp_path / "out")]) == 0
     error = capsys.readouterr().err
-    assert f"{path}: [[ignition]] 1: time_s: 200 is after [run] until_s = 100" in error
-    assert not (tmp_path / "out").exists()
+    assert "firedevs: warning: [[ignition]] 2 at 200 s is after the end of the run (100 s): it is never lit" in error
+    assert "[[ignition]] 1" not in error
 
 
 def test_more_report_times_than_maps_worth_writing_are_refused() -> None:

@@ -68,6 +68,9 @@ def _ensemble(args: argparse.Namespace) -> int:
     scenario = with_neighbourhood(load_scenario(args.scenario), args.neighbourhood)
     check_memory(scenario, Form.ATOMIC, available_memory_bytes())  # one run at least, on one worker
     plan = EnsemblePlan(plan_check.runs, plan_check.seed, until if until is not None else scenario.until_s, args.batch)
+    if scenario.ensemble is None or scenario.ensemble.ignition is None:  # else every run draws its own, at 0 s
+        for warning in scenario.unlit_ignitions(plan.until_s):
+            print(f"firedevs: warning: {warning}", file=sys.stderr)
     out_dir = args.out if args.out is not None else DEFAULT_OUT_ROOT / f"{scenario.name}-ensemble"
     workers = _default_workers() if args.workers is None else args.workers
     try:

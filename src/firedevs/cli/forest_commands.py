@@ -116,7 +116,7 @@ def _run(args: argparse.Namespace) -> int:
     from firedevs.forest.run import simulate
 
     scenario, warnings = _run_scenario(args)
-    for warning in warnings:
+    for warning in (*warnings, *scenario.unlit_ignitions()):
         print(f"firedevs: warning: {warning}", file=sys.stderr)
     out_dir = args.out if args.out is not None else DEFAULT_OUT_ROOT / f"{scenario.name}-{args.form.value}"
     check_output_dir(out_dir)  # refuse now, not after a long simulation

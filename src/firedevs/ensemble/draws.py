@@ -100,19 +100,11 @@ def member_scenario(scenario: Scenario, inputs: RunInputs, until_s: float | None
                    report_times_s=(), ensemble=None)  # fmt: skip
 
 
-def check_members(scenario: Scenario, seed: int, runs: int, until_s: float | None) -> None:
+def check_members(scenario: Scenario, seed: int, runs: int) -> None:
     """Raise an `EnsembleError` if a run's scenario would be refused: a drawn wind speed offset that takes a
-    weather entry to `MAX_WIND_MPS` or beyond, or (with the scenario's own ignitions) an ignition after
-    `until_s`.  Checked before the cluster starts, so that no run fails on a worker."""
-    inputs = ensemble_inputs(scenario)
-    if until_s is not None and inputs.ignition is None:
-        late = [(number, ignition) for number, ignition in enumerate(scenario.ignitions, start=1)
-                if ignition.time_s > until_s]  # fmt: skip
-        if late:
-            number, ignition = late[0]
-            raise EnsembleError(f"--until: {until_s:g} s is before [[ignition]] {number}'s time {ignition.time_s:g} s, "
-                                "so that ignition would never be lit")  # fmt: skip
-    spread = inputs.wind_speed_mps
+    weather entry to `MAX_WIND_MPS` or beyond.  Checked before the cluster starts, so that no run fails on a
+    worker."""
+    spread = ensemble_inputs(scenario).wind_speed_mps
     if spread is None:
         return
     fastest = max(entry.wind_speed_mps for entry in scenario.weather)

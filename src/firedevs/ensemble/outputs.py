@@ -168,7 +168,7 @@ def run_ensemble(
     check_output_dir(out_dir)  # refuse now, not after the runs
     if scheduler is None:
         check_workers(workers)
-    check_members(scenario, plan.seed, plan.runs, plan.until_s)  # no run may fail on a worker for its inputs
+    check_members(scenario, plan.seed, plan.runs)  # no run may fail on a worker for its inputs
     checkpoint_path = checkpoint_dir(out_dir)
     if not checkpoint_path.exists() and completed_output(out_dir, scenario, plan):
         return None

@@ -225,8 +225,8 @@ class Scenario:
         _set(self, "weather", _weather(self.weather))
         nonflammable = _cells(self.nonflammable, grid)
         _set(self, "nonflammable", nonflammable)
+        _set(self, "ignitions", _ignitions(self.ignitions, grid, frozenset(nonflammable), self.landscape))
         until = None if self.until_s is None else _real("[run] until_s", self.until_s, above=0.0, below=_MAX_TIME_S)
-        _set(self, "ignitions", _ignitions(self.ignitions, grid, frozenset(nonflammable), self.landscape, until))
         _set(self, "until_s", until)
         _set(self, "report_times_s", _report_times(self.report_times_s, until))
         if self.length_to_breadth is not None:
@@ -273,6 +273,15 @@ class Scenario:
         rows, cols = zip(*self.nonflammable)
         fuel[list(rows), list(cols)] = NO_FUEL
         return replace(landscape, fuel=fuel)
+
+    def unlit_ignitions(self, until_s: float | None = None) -> list[str]:
+        """One line for each ignition after `until_s` (default: the scenario's), which the run ends before
+        lighting: allowed (a scenario may be cut short), but worth a warning."""
+        end = self.until_s if until_s is None else until_s
+        if end is None:
+            return []
+        return [f"[[ignition]] {number} at {ignition.time_s:g} s is after the end of the run ({end:g} s): it is "
+                "never lit" for number, ignition in enumerate(self.ignitions, start=1) if ignition.time_s > end]
 
     @property
     def cells(self) -> int:
@@ -449,8 +458,7 @@ def _cells(cells: object, grid: Grid) -> tuple[tuple[int, int], ...]:
 
 
 def _ignitions(
-    entries: object, grid: Grid, nonflammable: frozenset[tuple[int, int]], landscape: Landscape | None,
-    until_s: float | None,
+    entries: object, grid: Grid, nonflammable: frozenset[tuple[int, int]], landscape: Landscape | None
 ) -> tuple[Ignition, ...]:
     ignitions = []
     for number, entry in enumerate(_entries("[[ignition]]", entries, Ignition), start=1):
@@ -463,11 +471,8 @@ def _ignitions(
         if landscape is not None and landscape.nonflammable_at(row, col):
             fail(where, f"cell (row {row}, col {col}) is nonflammable in the landscape's fuel layer (code "
                         f"{int(landscape.fuel[row, col])}: no data or nonburnable) and cannot be ignited")  # fmt: skip
-        time = _real(f"{where}: time_s", entry.time_s, low=0.0, below=_MAX_TIME_S)
-        if until_s is not None and time > until_s:
-            fail(f"{where}: time_s", f"{time:g} is after [run] until_s = {until_s:g}, so the igniter would never "
-                                     "light it")  # fmt: skip
-        ignitions.append(Ignition(row=row, col=col, time_s=time))
+        ignitions.append(Ignition(row=row, col=col, time_s=_real(f"{where}: time_s", entry.time_s, low=0.0,
+                                                                 below=_MAX_TIME_S)))  # fmt: skip
     if not ignitions:
         fail("[[ignition]]", "at least one ignition is required")
     return tuple(ignitions)
