@@ -89,3 +89,22 @@ def test_a_path_through_dot_dot_replaces_the_directory_it_names(tmp_path: Path) 
     assert sorted(path.name for path in (tmp_path / "x").iterdir()) == ["old"]
     assert sorted(path.name for path in old.iterdir()) == ["summary.json"]
     assert (old / "summary.json").read_text() == '{"new": true}'
+
+
+@pytest.mark.parametrize("given", ["loop", "loop/out", "broken", "broken/out"])
+def test_a_symbolic_link_leading_nowhere_is_refused(tmp_path: Path, given: str) -> None:
+    # Was found only once the run was over, when the staging directory could not be renamed or made.
+    (tmp_path / "loop").symlink_to(tmp_path / "loop")
+    (tmp_path / "broken").symlink_to(tmp_path / "missing" / "target")
+    with pytest.raises(OutputError, match="is a symbolic link that leads nowhere"):
+        check_output_dir(tmp_path / given)
+
+
+def test_a_path_the_system_refuses_is_exit_2_without_a_traceback(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    # Were OSError tracebacks (ENAMETOOLONG) from the first look at the path.
+    too_long = str(tmp_path / ("a" * 5000))
+    for command in (["scenario", "show", too_long], ["run", "paper-60", "--quiet", "--out", too_long],
+                    ["view", too_long]):  # fmt: skip
+        assert main(command) == 2
+        error = capsys.readouterr().err
+        assert error.startswith("firedevs: error: ") and "File name too long" in error and "Traceback" not in error

@@ -161,8 +161,8 @@ def check_output_dir(out_dir: Path) -> None:
     """Raise an `OutputError` unless `write_outputs` may write `out_dir` (missing, empty or a previous output)
     and stage it beside itself: its nearest existing ancestor must be a directory one may write into."""
     location = Path(os.path.abspath(out_dir))  # ".." and "." resolved, as the staging sibling needs
-    working = Path.cwd().resolve()
-    if location.parent == location or location.resolve() == working or location.resolve() in working.parents:
+    working, real = Path(os.path.realpath(Path.cwd())), Path(os.path.realpath(location))  # no error on a loop
+    if location.parent == location or real == working or real in working.parents:
         # It would be renamed aside and replaced while the process stands in it (EBUSY), or be a root.
         raise OutputError(f"output directory {str(out_dir)!r} is the working directory or holds it; choose another --out")
     out_dir = Path(out_dir)
@@ -172,10 +172,16 @@ def check_output_dir(out_dir: Path) -> None:
         if any(out_dir.iterdir()) and not (out_dir / SUMMARY_FILE).is_file():
             raise OutputError(f"output directory {str(out_dir)!r} is not empty and holds no {SUMMARY_FILE}, so it "
                               "is not a previous firedevs output; choose another --out or empty it")  # fmt: skip
-    # The files are staged in a sibling of out_dir, created (with any missing parents) in this ancestor.
-    ancestor = out_dir.absolute().parent
+    # The files are staged in a sibling of out_dir, made (with any missing parents) in its nearest existing
+    # ancestor; a symbolic link on the way that leads nowhere would only fail once the run is over.
+    ancestor = location
     while not ancestor.exists():
+        if ancestor.is_symlink():
+            raise OutputError(f"cannot write output directory {str(out_dir)!r}: {str(ancestor)!r} is a symbolic "
+                              "link that leads nowhere (broken, or a loop)")  # fmt: skip
         ancestor = ancestor.parent
+    if ancestor == location:
+        ancestor = location.parent
     if not ancestor.is_dir():
         raise OutputError(f"cannot write output directory {str(out_dir)!r}: {str(ancestor)!r} is not a directory")
     if not os.access(ancestor, os.W_OK | os.X_OK):

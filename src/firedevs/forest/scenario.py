@@ -890,7 +890,11 @@ def load_scenario(source: str | os.PathLike[str]) -> Scenario:
 def read_scenario_document(path: Path) -> dict[str, Any]:
     """The parsed TOML of a scenario file; `ScenarioError` for a missing, unreadable or invalid one."""
     builtins = ", ".join(BUILTIN_SCENARIOS)
-    if not path.exists():
+    try:
+        exists = path.exists()
+    except OSError as error:  # a name too long for the system, say
+        raise ScenarioError(f"cannot read scenario file {str(path)!r}: {error.strerror}") from None
+    if not exists:
         raise ScenarioError(f"no scenario file {str(path)!r} and no built-in scenario of that name "
                             f"(built-ins: {builtins})")  # fmt: skip
     try:
