@@ -42,13 +42,6 @@ def main(argv: Sequence[str] | None = None) -> int:
     except FiredevsError as error:
         print(f"firedevs: error: {error}", file=sys.stderr)
         return 2
-    except OSError as error:
-        if error.filename is None:
-            raise
-        # A path given on the command line or in a file that the system refuses to look at (a name too long,
-        # a symbolic link loop): the path and the system's reason, not a traceback.
-        print(f"firedevs: error: {error.filename}: {error.strerror or error}", file=sys.stderr)
-        return 2
     except MemoryError:
         print("firedevs: error: not enough memory for this model (try a smaller grid)", file=sys.stderr)
         return 2
@@ -56,6 +49,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         # The reader (`| head`) left: say nothing more, and keep Python from failing on exit.
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 1
+    except OSError as error:  # after BrokenPipeError, an OSError too
+        if error.filename is None:
+            raise
+        # A path given on the command line or in a file that the system refuses to look at (a name too long,
+        # a symbolic link loop): the path and the system's reason, not a traceback.
+        print(f"firedevs: error: {error.filename}: {error.strerror or error}", file=sys.stderr)
+        return 2
 
 
 if __name__ == "__main__":
