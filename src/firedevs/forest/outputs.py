@@ -104,8 +104,9 @@ def write_directory(out_dir: Path, write_all: Callable[[Path], list[str]]) -> li
     `out_dir` may be missing, empty, or a previous firedevs output (it holds summary.json), which is then
     replaced; anything else raises an `OutputError` and nothing is written.
     """
-    out_dir = Path(out_dir)
-    check_output_dir(out_dir)
+    shown = Path(out_dir)
+    check_output_dir(shown)
+    out_dir = Path(os.path.abspath(shown))  # "x/.." is x's parent, whose sibling the staging must be
     created_parents = _make_parents(out_dir.parent)
     staging: Path | None = None
     try:
@@ -121,9 +122,9 @@ def write_directory(out_dir: Path, write_all: Callable[[Path], list[str]]) -> li
         for parent in reversed(created_parents):
             _remove_if_empty(parent)
         if isinstance(error, (OSError, DataFileError)):
-            raise OutputError(f"cannot write the outputs to {str(out_dir)!r}: {error}") from error
+            raise OutputError(f"cannot write the outputs to {str(shown)!r}: {error}") from error
         raise
-    return [out_dir / name for name in names]
+    return [shown / name for name in names]
 
 
 def describe_output(name: str) -> str:
@@ -157,14 +158,35 @@ def _umask() -> int:
 
 
 def check_output_dir(out_dir: Path) -> None:
-    """Raise an `OutputError` unless `write_outputs` may write `out_dir` (missing, empty or a previous output)."""
-    if not out_dir.exists():
-        return
-    if not out_dir.is_dir():
-        raise OutputError(f"output directory {str(out_dir)!r} exists and is not a directory")
-    if any(out_dir.iterdir()) and not (out_dir / SUMMARY_FILE).is_file():
-        raise OutputError(f"output directory {str(out_dir)!r} is not empty and holds no {SUMMARY_FILE}, so it "
-                          "is not a previous firedevs output; choose another --out or empty it")  # fmt: skip
+    """Raise an `OutputError` unless `write_outputs` may write `out_dir` (missing, empty or a previous output)
+    and stage it beside itself: its nearest existing ancestor must be a directory one may write into."""
+    location = Path(os.path.abspath(out_dir))  # ".." and "." resolved, as the staging sibling needs
+    working, real = Path(os.path.realpath(Path.cwd())), Path(os.path.realpath(location))  # no error on a loop
+    if location.parent == location or real == working or real in working.parents:
+        # It would be renamed aside and replaced while the process stands in it (EBUSY), or be a root.
+        raise OutputError(f"output directory {str(out_dir)!r} is the working directory or holds it; choose another --out")
+    out_dir = Path(out_dir)
+    if out_dir.exists():
+        if not out_dir.is_dir():
+            raise OutputError(f"output directory {str(out_dir)!r} exists and is not a directory")
+        if any(out_dir.iterdir()) and not (out_dir / SUMMARY_FILE).is_file():
+            raise OutputError(f"output directory {str(out_dir)!r} is not empty and holds no {SUMMARY_FILE}, so it "
+                              "is not a previous firedevs output; choose another --out or empty it")  # fmt: skip
+    # The files are staged in a sibling of out_dir, made (with any missing parents) in its nearest existing
+    # ancestor; a symbolic link on the way that leads nowhere would only fail once the run is over.
+    ancestor = location
+    while not ancestor.exists():
+        if ancestor.is_symlink():
+            raise OutputError(f"cannot write output directory {str(out_dir)!r}: {str(ancestor)!r} is a symbolic "
+                              "link that leads nowhere (broken, or a loop)")  # fmt: skip
+        ancestor = ancestor.parent
+    if ancestor == location:
+        ancestor = location.parent
+    if not ancestor.is_dir():
+        raise OutputError(f"cannot write output directory {str(out_dir)!r}: {str(ancestor)!r} is not a directory")
+    if not os.access(ancestor, os.W_OK | os.X_OK):
+        raise OutputError(f"cannot write output directory {str(out_dir)!r}: no permission to create files in "
+                          f"{str(ancestor)!r}")  # fmt: skip
 
 
 def _make_parents(directory: Path) -> list[Path]:

@@ -35,8 +35,9 @@ from firedevs.fire import (
     WindLimit,
     get_fuel_model,
 )
+from firedevs.fire.spread import MAX_LENGTH_TO_BREADTH
 from firedevs.forest._toml import check_keys, choice, describe, fail, file_path, neighbourhood_at, reason
-from firedevs.gis import NO_FUEL, GeoReference, Landscape, LandscapeSource, SlopeUnits, read_landscape, read_raster
+from firedevs.gis import MAX_CELLS, NO_FUEL, GeoReference, Landscape, LandscapeSource, SlopeUnits, read_landscape, read_raster
 
 
 class Form(enum.Enum):
@@ -152,11 +153,18 @@ _MOISTURE_KEYS = ("dead_1h", "dead_10h", "dead_100h", "live_herb", "live_woody")
 _FULL_TURN_DEG = 360.0
 _MAX_SLOPE_DEG = 90.0
 # Bounds that keep a scenario physical and its arithmetic finite: a cell of 1,000 km is no
-# landscape; 2^31 - 1 cells index with int32 and already need some 20 GB; the strongest surface
-# wind on record is a 113 m/s gust (WMO, Barrow Island 1996), so 150 m/s is beyond any weather.
+# landscape; at most firedevs.gis.MAX_CELLS cells; the strongest surface wind on record is a
+# 113 m/s gust (WMO, Barrow Island 1996), so 150 m/s is beyond any weather.
 _MAX_CELL_SIZE_M = 1.0e6
-_MAX_CELLS = 2**31 - 1
-_MAX_WIND_MPS = 150.0
+MAX_WIND_MPS = 150.0
+# A cell smaller than a millimetre is finer than the fuel particles Rothermel's fuel bed averages over
+# (a 1-h particle of 3,500 1/ft is 0.35 mm thick), and its areas in hectares underflow towards 0.
+_MIN_CELL_SIZE_M = 1.0e-3
+# No fire lasts 300 years (10^10 s); the outputs write times in minutes to thousandths (gis/_ascii.py),
+# which float64 holds exactly up to about 10^12 minutes.
+_MAX_TIME_S = 1.0e10
+# Each report time is a PNG map and a snapshot in memory: more than a year of hourly maps is no report.
+_MAX_REPORT_TIMES = 10_000
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -218,11 +226,15 @@ class Scenario:
         nonflammable = _cells(self.nonflammable, grid)
         _set(self, "nonflammable", nonflammable)
         _set(self, "ignitions", _ignitions(self.ignitions, grid, frozenset(nonflammable), self.landscape))
-        until = None if self.until_s is None else _real("[run] until_s", self.until_s, above=0.0)
+        until = None if self.until_s is None else _real("[run] until_s", self.until_s, above=0.0, below=_MAX_TIME_S)
         _set(self, "until_s", until)
         _set(self, "report_times_s", _report_times(self.report_times_s, until))
         if self.length_to_breadth is not None:
-            _set(self, "length_to_breadth", _real("[run] length_to_breadth", self.length_to_breadth, low=1.0))
+            lw = _real("[run] length_to_breadth", self.length_to_breadth, low=1.0)
+            if lw > MAX_LENGTH_TO_BREADTH:
+                fail("[run] length_to_breadth", f"must be at most {MAX_LENGTH_TO_BREADTH:g} (an ellipse that long is a "
+                                                f"line already), got {lw:g}")  # fmt: skip
+            _set(self, "length_to_breadth", lw)
         _check_spread_options(self)
         _set(self, "neighbourhood", neighbourhood_at("[run] neighbourhood", self.neighbourhood))
         if self.ensemble is not None:
@@ -261,6 +273,15 @@ class Scenario:
         rows, cols = zip(*self.nonflammable)
         fuel[list(rows), list(cols)] = NO_FUEL
         return replace(landscape, fuel=fuel)
+
+    def unlit_ignitions(self, until_s: float | None = None) -> list[str]:
+        """One line for each ignition after `until_s` (default: the scenario's), which the run ends before
+        lighting: allowed (a scenario may be cut short), but worth a warning."""
+        end = self.until_s if until_s is None else until_s
+        if end is None:
+            return []
+        return [f"[[ignition]] {number} at {ignition.time_s:g} s is after the end of the run ({end:g} s): it is "
+                "never lit" for number, ignition in enumerate(self.ignitions, start=1) if ignition.time_s > end]
 
     @property
     def cells(self) -> int:
@@ -316,8 +337,10 @@ def _grid(grid: object) -> Grid:
         cols=_integer("[grid] cols", grid.cols, low=1),
         cell_size_m=_real("[grid] cell_size_m", grid.cell_size_m, above=0.0, below=_MAX_CELL_SIZE_M),
     )
-    if checked.rows * checked.cols > _MAX_CELLS:
-        fail("[grid]", f"rows x cols must be at most {_MAX_CELLS:,} cells, got {checked.rows * checked.cols:,}")
+    if checked.cell_size_m < _MIN_CELL_SIZE_M:
+        fail("[grid] cell_size_m", f"must be at least {_MIN_CELL_SIZE_M:g} m (a millimetre), got {checked.cell_size_m:g}")
+    if checked.rows * checked.cols > MAX_CELLS:
+        fail("[grid]", f"rows x cols must be at most {MAX_CELLS:,} cells, got {checked.rows * checked.cols:,}")
     return checked
 
 
@@ -394,7 +417,7 @@ def _weather(entries: object) -> tuple[WeatherEntry, ...]:
     stream = []
     for number, entry in enumerate(_entries("[[weather]]", entries, WeatherEntry), start=1):
         where = f"[[weather]] {number}"
-        time = _real(f"{where}: time_s", entry.time_s, low=0.0)
+        time = _real(f"{where}: time_s", entry.time_s, low=0.0, below=_MAX_TIME_S)
         if number == 1 and time != 0.0:
             fail(f"{where}: time_s", f"the first weather entry must be at time 0 (the weather in force when "
                                      f"the fire starts), got {time:g}")  # fmt: skip
@@ -403,7 +426,7 @@ def _weather(entries: object) -> tuple[WeatherEntry, ...]:
                                      "weather stream must be sorted by time, strictly increasing")  # fmt: skip
         stream.append(WeatherEntry(
             time_s=time,
-            wind_speed_mps=_real(f"{where}: wind_speed_mps", entry.wind_speed_mps, low=0.0, below=_MAX_WIND_MPS),
+            wind_speed_mps=_real(f"{where}: wind_speed_mps", entry.wind_speed_mps, low=0.0, below=MAX_WIND_MPS),
             wind_from_deg=_angle(f"{where}: wind_from_deg", entry.wind_from_deg),
             moisture=None if entry.moisture is None else _moisture(entry.moisture, f"{where}: moisture"),
         ))  # fmt: skip
@@ -448,7 +471,8 @@ def _ignitions(
         if landscape is not None and landscape.nonflammable_at(row, col):
             fail(where, f"cell (row {row}, col {col}) is nonflammable in the landscape's fuel layer (code "
                         f"{int(landscape.fuel[row, col])}: no data or nonburnable) and cannot be ignited")  # fmt: skip
-        ignitions.append(Ignition(row=row, col=col, time_s=_real(f"{where}: time_s", entry.time_s, low=0.0)))
+        ignitions.append(Ignition(row=row, col=col, time_s=_real(f"{where}: time_s", entry.time_s, low=0.0,
+                                                                 below=_MAX_TIME_S)))  # fmt: skip
     if not ignitions:
         fail("[[ignition]]", "at least one ignition is required")
     return tuple(ignitions)
@@ -460,7 +484,9 @@ def _report_times(times: object, until_s: float | None) -> tuple[float, ...]:
         fail(where, f"must be an array of times in seconds, got {describe(times)}")
     checked: list[float] = []
     for number, value in enumerate(times, start=1):
-        time = _real(f"{where} {number}", value, low=0.0)
+        if number > _MAX_REPORT_TIMES:
+            fail(where, f"at most {_MAX_REPORT_TIMES:,} report times (each is a map), got more")
+        time = _real(f"{where} {number}", value, low=0.0, below=_MAX_TIME_S)
         if checked and time <= checked[-1]:
             fail(f"{where} {number}", f"{time:g} is not after the previous {checked[-1]:g}; report times "
                                       "must be sorted and unique")  # fmt: skip
@@ -524,6 +550,10 @@ def _random_ignition(ignition: object, scenario: Scenario) -> RandomIgnition:
         if scenario.landscape is not None and not np.allclose(georef.transform, scenario.georeference().transform,
                                                                rtol=0.0, atol=1e-6 * grid.cell_size_m):  # fmt: skip
             fail(key, f"the raster's grid {georef.transform} is not the landscape's {scenario.georeference().transform}")
+        if scenario.landscape is not None and georef.crs_wkt != scenario.georeference().crs_wkt:
+            # Both WKT strings come from the same reader (firedevs.gis), so one CRS gives one text.
+            fail(key, "the raster's CRS is not the landscape's (the same numbers of its transform would lie "
+                      "elsewhere on the Earth); write the weights on the landscape's grid and CRS")  # fmt: skip
         values = np.where(np.isnan(values), 0.0, values)  # no data: never drawn
         if np.any(values < 0.0) or not np.all(np.isfinite(values)):
             fail(key, "weights must be finite and >= 0 (no data counts as 0)")
@@ -860,7 +890,11 @@ def load_scenario(source: str | os.PathLike[str]) -> Scenario:
 def read_scenario_document(path: Path) -> dict[str, Any]:
     """The parsed TOML of a scenario file; `ScenarioError` for a missing, unreadable or invalid one."""
     builtins = ", ".join(BUILTIN_SCENARIOS)
-    if not path.exists():
+    try:
+        exists = path.exists()
+    except OSError as error:  # a name too long for the system, say
+        raise ScenarioError(f"cannot read scenario file {str(path)!r}: {error.strerror}") from None
+    if not exists:
         raise ScenarioError(f"no scenario file {str(path)!r} and no built-in scenario of that name "
                             f"(built-ins: {builtins})")  # fmt: skip
     try:
