@@ -12,6 +12,7 @@ import shapely
 
 from firedevs.ensemble import draw_inputs, member_scenario, run_seed
 from firedevs.errors import ScenarioError
+from firedevs.fire import FuelMoisture
 from firedevs.forest.scenario import (
     BUILTIN_SCENARIOS,
     DEFAULT_ENSEMBLE,
@@ -110,6 +111,22 @@ def test_the_drawn_inputs_are_applied_to_the_run() -> None:
     assert member.moisture.dead_1h == pytest.approx(SMALL.moisture.dead_1h + inputs.dead_moisture_offset, rel=1e-12)
     assert member.moisture.live_herb == SMALL.moisture.live_herb
     assert tuple((i.row, i.col) for i in member.ignitions) == inputs.ignition_cells
+
+
+def test_a_weather_entrys_own_moisture_is_kept_and_shifted() -> None:
+    """A FARSITE project's conditioned dead moistures ride on its weather entries: a run keeps them, with
+    the drawn dead offset added. Catches a member scenario rebuilt from the wind alone, which burnt every
+    entry at the scenario's moisture (the expected values by hand)."""
+    own = FuelMoisture(0.05, 0.06, 0.30, 0.9, 1.2)
+    scenario = replace(SMALL, weather=(*SMALL.weather[:1], replace(SMALL.weather[0], time_s=10.0, moisture=own)))
+    inputs = replace(draw_inputs(scenario, 5, 0), dead_moisture_offset=0.02)
+    member = member_scenario(scenario, inputs, None)
+    assert member.weather[0].moisture is None
+    shifted = member.weather[1].moisture
+    assert (shifted.dead_1h, shifted.dead_10h, shifted.dead_100h) == pytest.approx((0.07, 0.08, 0.32), abs=1e-15)
+    assert (shifted.live_herb, shifted.live_woody) == (0.9, 1.2)
+    dry = member_scenario(scenario, replace(inputs, dead_moisture_offset=-0.1), None).weather[1].moisture
+    assert (dry.dead_1h, dry.dead_10h, dry.dead_100h) == pytest.approx((0.0, 0.0, 0.2), abs=1e-15)  # floored at 0
 
 
 def test_without_a_section_the_default_spread_moves_the_wind_only() -> None:

@@ -80,24 +80,31 @@ def draw_inputs(scenario: Scenario, seed: int, run: int) -> RunInputs:
 def member_scenario(scenario: Scenario, inputs: RunInputs, until_s: float | None) -> Scenario:
     """The scenario of one run: its drawn inputs applied, stopping at `until_s` (None: the end of the fire),
     with no report-time maps (an ensemble keeps arrival times only)."""
+    offset = inputs.dead_moisture_offset
     weather = tuple(
-        WeatherEntry(entry.time_s, max(0.0, entry.wind_speed_mps + inputs.wind_speed_offset_mps),
-                     (entry.wind_from_deg + inputs.wind_from_offset_deg) % _FULL_TURN_DEG)
+        replace(entry, wind_speed_mps=max(0.0, entry.wind_speed_mps + inputs.wind_speed_offset_mps),
+                wind_from_deg=(entry.wind_from_deg + inputs.wind_from_offset_deg) % _FULL_TURN_DEG,
+                moisture=None if entry.moisture is None else _dead_moisture_shifted(entry.moisture, offset))
         for entry in scenario.weather
     )  # fmt: skip
-    moisture = scenario.moisture
-    if inputs.dead_moisture_offset != 0.0:
-
-        def dead(value: float) -> float:
-            return min(MAX_MOISTURE, max(0.0, value + inputs.dead_moisture_offset))
-
-        moisture = FuelMoisture(dead(moisture.dead_1h), dead(moisture.dead_10h), dead(moisture.dead_100h),
-                                moisture.live_herb, moisture.live_woody)  # fmt: skip
+    moisture = _dead_moisture_shifted(scenario.moisture, offset)
     ignitions = scenario.ignitions
     if inputs.ignition_cells is not None:
         ignitions = tuple(Ignition(row, col, 0.0) for row, col in inputs.ignition_cells)
     return replace(scenario, weather=weather, moisture=moisture, ignitions=ignitions, until_s=until_s,
                    report_times_s=(), ensemble=None)  # fmt: skip
+
+
+def _dead_moisture_shifted(moisture: FuelMoisture, offset: float) -> FuelMoisture:
+    """`moisture` with `offset` (a fraction) added to its dead classes, kept within [0, MAX_MOISTURE]."""
+    if offset == 0.0:
+        return moisture
+
+    def dead(value: float) -> float:
+        return min(MAX_MOISTURE, max(0.0, value + offset))
+
+    return FuelMoisture(dead(moisture.dead_1h), dead(moisture.dead_10h), dead(moisture.dead_100h),
+                        moisture.live_herb, moisture.live_woody)  # fmt: skip
 
 
 def check_members(scenario: Scenario, seed: int, runs: int) -> None:

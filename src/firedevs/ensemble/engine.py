@@ -39,8 +39,6 @@ MANIFEST_FILE = "manifest.json"
 #: Every run's record is kept in memory and in runs.csv, and a million runs already give a burn
 #: probability to within 1e-3 (its standard error sqrt(p (1 - p) / N) is at most 5e-4).
 MAX_RUNS = 1_000_000
-# 1 ha = 10,000 m^2 (NIST SP 811, B.8), as in forest.result.
-_M2_PER_HA = 10_000.0
 
 
 @dataclass(frozen=True)
@@ -102,10 +100,7 @@ def run_one(scenario: Scenario, plan: EnsemblePlan, run: int) -> tuple[RunRecord
 
     inputs = draw_inputs(scenario, plan.seed, run)
     result = simulate(member_scenario(scenario, inputs, plan.until_s), Form.ATOMIC)
-    burned_cells = int(np.count_nonzero(~np.isnan(result.arrival_time_s)))
-    # Dividing last keeps round areas round, as FireResult does.
-    burned_ha = burned_cells * scenario.grid.cell_size_m**2 / _M2_PER_HA
-    return RunRecord(inputs, burned_ha, result.end_time_s), result.arrival_time_s
+    return RunRecord(inputs, result.burned_ha_at(math.inf), result.end_time_s), result.arrival_time_s
 
 
 def run_batch(scenario: Scenario, plan: EnsemblePlan, batch: int) -> BatchResult:
