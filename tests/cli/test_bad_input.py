@@ -85,3 +85,13 @@ def test_bench_refuses_models_beyond_memory_before_building(capsys: pytest.Captu
     assert main(["bench", "front", "--cells", "100000000000"]) == 2
     error = capsys.readouterr().err
     assert "--cells: each must be at most 2,147,483,647, got 100,000,000,000" in error and "Traceback" not in error
+
+
+@pytest.mark.parametrize("value", ["none", "farsite-nelson-2000"])
+def test_dead_moisture_without_a_farsite_project_is_refused(
+    value: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # It was read and ignored: a run of paper-60 with --dead-moisture none went on at exit 0.
+    assert main(["run", "paper-60", "--dead-moisture", value, "--out", str(tmp_path / "out")]) == 2
+    assert "--dead-moisture: only with --farsite" in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()

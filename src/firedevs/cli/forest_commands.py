@@ -66,7 +66,6 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     farsite.add_argument("--barrier", type=Path, action="append", default=[], metavar="FILE.shp",
                          help="barrier vector file (may be given several times)")
     farsite.add_argument("--dead-moisture", choices=[m.value for m in DeadMoistureModel],
-                         default=DeadMoistureModel.FARSITE_NELSON_2000.value,
                          help="dead fuel moistures: conditioned by the RAWS stream as FARSITE does (Nelson 2000; "
                          "default), or held at the inputs file's values (none)")
     run.add_argument(
@@ -141,7 +140,8 @@ def _run(args: argparse.Namespace) -> int:
 def _run_scenario(args: argparse.Namespace) -> tuple[Scenario, tuple[str, ...]]:
     """The scenario `run` simulates, a FARSITE project's (--farsite) or a scenario file's, and its warnings."""
     if args.farsite is None:
-        given = [f"--{name.replace('_', '-')}" for name in ("lcp", "ignition") if getattr(args, name) is not None]
+        given = [f"--{name.replace('_', '-')}" for name in ("lcp", "ignition", "dead_moisture")
+                 if getattr(args, name) is not None]  # fmt: skip
         given += ["--barrier"] if args.barrier else []
         if given:
             raise InvalidInputError(f"{', '.join(given)}: only with --farsite FILE.input")
@@ -152,9 +152,10 @@ def _run_scenario(args: argparse.Namespace) -> tuple[Scenario, tuple[str, ...]]:
         raise InvalidInputError(f"give a scenario ({args.scenario!r}) or --farsite, not both")
     if args.lcp is None:
         raise InvalidInputError("--farsite needs the project's landscape: --lcp FILE.lcp")
+    # Left out, the dead moisture model is farsite_scenario's default (FARSITE's: conditioned, Nelson 2000).
+    chosen = {} if args.dead_moisture is None else {"dead_moisture": DeadMoistureModel(args.dead_moisture)}
     built = farsite_scenario(args.farsite, lcp=args.lcp, ignition=args.ignition, barriers=args.barrier,
-                             dead_moisture=DeadMoistureModel(args.dead_moisture),
-                             neighbourhood=args.neighbourhood or Neighbourhood.MOORE_8)  # fmt: skip
+                             neighbourhood=args.neighbourhood or Neighbourhood.MOORE_8, **chosen)  # fmt: skip
     return built.scenario, built.warnings
 
 
