@@ -67,6 +67,7 @@ def test_nonburnable_delays_are_null(capsys: pytest.CaptureFixture[str]) -> None
         (["--lw", "0.5"], "--lw"),
         (["--wind-height", "20ft", "--waf", "1.2"], "--waf"),
         (["--wind-height", "10m", "--waf", "-0.1"], "--waf"),
+        (["--wind-height", "20ft", "--waf", "0"], "--waf"),  # as a scenario refuses it: (0, 1]
         (["--waf", "0.4"], "--waf"),  # a factor given for a wind that is already midflame
     ],
 )

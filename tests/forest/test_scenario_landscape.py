@@ -203,9 +203,9 @@ def test_unsheltered_adjustment_from_the_fuel_depth() -> None:
 @pytest.mark.parametrize(
     ("spread", "message"),
     [
-        ("wind_adjustment_factor = 0.4", r"\[spread\] wind_adjustment_factor: applies to 20-ft or 10-m winds only"),
+        ("wind_adjustment_factor = 0.4", r"\[spread\] wind_adjustment_factor: applies to a 20-ft or 10-m wind, but the wind is already midflame"),
         ('wind_height = "20ft"\nwind_adjustment_factor = 1.5', r"wind_adjustment_factor: must be in \(0, 1\]"),
-        ('wind_height = "20ft"\nwind_adjustment_factor = 0', r"wind_adjustment_factor: must be > 0"),
+        ('wind_height = "20ft"\nwind_adjustment_factor = 0', r"wind_adjustment_factor: must be in \(0, 1\]"),
         ('wind_height = "2m"', r"\[spread\] wind_height: must be one of 'midflame', '20ft', '10m'"),
         ('wind_limit = "off"', r"\[spread\] wind_limit: must be one of 'none', 'rothermel-1972', 'andrews-2013'"),
         ("herbaceous_transfer = 1", r"\[spread\] herbaceous_transfer: must be one of"),

@@ -108,7 +108,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     rothermel.add_argument(
         "--waf",
         type=float,
-        help="wind adjustment factor, midflame / 20-ft wind, in [0, 1], for --wind-height 20ft or 10m (default: "
+        help="wind adjustment factor, midflame / 20-ft wind, in (0, 1], for --wind-height 20ft or 10m (default: "
         "Albini and Baughman's 1979 unsheltered factor of the fuel bed depth)",
     )
     rothermel.add_argument("--wind-from", type=float, default=0.0, help="direction the wind blows from, degrees (default: 0)")

@@ -72,7 +72,7 @@ _CURING = {
 class SpreadOptions:
     """Options of the spread calculation.
 
-    `wind_adjustment_factor` turns a 20-ft wind into a midflame wind (a 10-m wind is first divided by 1.15);
+    `wind_adjustment_factor`, in (0, 1], turns a 20-ft wind into a midflame wind (a 10-m wind is first divided by 1.15);
     None means the unsheltered factor of the fuel depth (Albini and Baughman 1979).  It is refused with a
     midflame wind, which it cannot apply to.  `length_to_breadth` overrides the spec's eq. 3;
     `max_length_to_breadth` (None: no cap) bounds eq. 3.
@@ -87,7 +87,12 @@ class SpreadOptions:
 
     def __post_init__(self) -> None:
         if self.wind_adjustment_factor is not None:
-            checked("wind_adjustment_factor", self.wind_adjustment_factor, low=0.0, high=1.0)
+            factor = float(checked("wind_adjustment_factor", self.wind_adjustment_factor))
+            # 0 would make every wind a midflame calm: a calm is given as a wind of 0.
+            if not 0.0 < factor <= 1.0:
+                raise OutOfRangeError(
+                    "wind_adjustment_factor", f"must be in (0, 1] (midflame over 20-ft wind), got {factor:g}"
+                )
             if self.wind_height is WindHeight.MIDFLAME:
                 raise OutOfRangeError(
                     "wind_adjustment_factor", "applies to a 20-ft or 10-m wind, but the wind is already midflame"

@@ -366,13 +366,12 @@ def _check_spread_options(scenario: Scenario) -> None:
             fail(f"[spread] {key}", f"must be a {kind.__name__}, got {describe(getattr(scenario, key))}")
     factor = scenario.wind_adjustment_factor
     if factor is not None:
-        if scenario.wind_height is WindHeight.MIDFLAME:
-            fail("[spread] wind_adjustment_factor", "applies to 20-ft or 10-m winds only; the winds are midflame "
-                                                    "winds (set [spread] wind_height)")  # fmt: skip
-        factor = _real("[spread] wind_adjustment_factor", factor, above=0.0)
-        if factor > 1.0:
-            fail("[spread] wind_adjustment_factor", f"must be in (0, 1] (midflame over 20-ft wind), got {factor:g}")
-        _set(scenario, "wind_adjustment_factor", factor)
+        _set(scenario, "wind_adjustment_factor", _real("[spread] wind_adjustment_factor", factor))
+    try:  # the fire package's check, the one `firedevs rothermel --waf` meets too
+        SpreadOptions(wind_height=scenario.wind_height, wind_adjustment_factor=scenario.wind_adjustment_factor)
+    except FireInputError as error:
+        hint = " (set [spread] wind_height)" if scenario.wind_height is WindHeight.MIDFLAME else ""
+        fail(f"[spread] {error.argument}", reason(error) + hint)
 
 
 def _fuel(code: object) -> int:
