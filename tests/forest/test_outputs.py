@@ -205,6 +205,19 @@ def test_table() -> None:
     assert "75 s" in table and "10 of 12" in table and "123.4 MiB" in table and "10.0 bytes per cell" in table
 
 
+def test_table_keeps_late_times_apart() -> None:
+    """Times late in a long fire keep their digits: printed with %g, report times 1e8 and 1e8 + 50 s and an
+    end at 1e8 + 171.5 s all read '1e+08'. Early times keep the short form ('12.5', '75')."""
+    late = (1e8, 1e8 + 50.0)
+    ran = result(scenario=scenario(report_times=late), arrival_time_s=ARRIVAL + 1e8, end_time_s=1e8 + 171.5,
+                 snapshots={t: SNAPSHOT_30 for t in late})  # fmt: skip
+    rows = [line.split() for line in format_table(ran).splitlines()]
+    assert ["100000000", f"{1 * CELL_HA:.4f}"] in rows and ["100000050", f"{9 * CELL_HA:.4f}"] in rows
+    assert ["end", "time", "100000171.5", "s"] in rows
+    early = [line.split() for line in format_table(result()).splitlines()]
+    assert ["12.5", f"{5 * CELL_HA:.4f}"] in early and ["end", "time", "75", "s"] in early
+
+
 @pytest.mark.parametrize("neighbourhood", list(Neighbourhood))
 def test_table_names_the_neighbourhood(neighbourhood: Neighbourhood) -> None:
     """The table says which neighbourhood the run used (as `compare` and scenario.toml do), not always 8."""

@@ -423,6 +423,13 @@ _WRITERS: tuple[Callable[[FireResult, Path], str], ...] = (
 )
 
 
+def _seconds_text(time_s: float) -> str:
+    """A time in s to 6 significant digits, or more where its integer part has more, so that times late in a
+    long fire stay apart (1e8 and 1e8 + 50 s were both '1e+08')."""
+    magnitude = int(math.floor(math.log10(abs(time_s)))) if time_s != 0.0 and math.isfinite(time_s) else 0
+    return f"{time_s:.{max(6, magnitude + 3)}g}"
+
+
 def format_table(result: FireResult) -> str:
     """The short report of a run: its grid and neighbourhood, burned area at each report time, end time, cells
     ignited, time, memory."""
@@ -433,11 +440,11 @@ def format_table(result: FireResult) -> str:
         "",
         f"{'time (s)':>12}  {'burned (ha)':>12}",
     ]
-    lines += [f"{t:>12g}  {result.burned_ha_at(t):>12.4f}" for t in scenario.report_times_s]
+    lines += [f"{_seconds_text(t):>12}  {result.burned_ha_at(t):>12.4f}" for t in scenario.report_times_s]
     per_cell = result.bytes_per_cell
     lines += [
         "",
-        f"{'end time':<16}{result.end_time_s:.6g} s",
+        f"{'end time':<16}{_seconds_text(result.end_time_s)} s",
         f"{'cells ignited':<16}{result.ignited_cells} of {scenario.cells}",
         f"{'wall time':<16}{result.wall_s:.3f} s (build {result.build_s:.3f} s, simulation {result.simulate_s:.3f} s)",
         f"{'peak memory':<16}{result.peak_rss_mib:.1f} MiB (process peak RSS)",
