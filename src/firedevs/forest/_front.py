@@ -30,7 +30,9 @@ exact without the events: a burning cell has sent, at time t, the messages whose
 or before t (``messages_sent``). A neighbour once ignited is never unburned again, so a skip
 decided now stays right. A cell with no useful message left *smoulders*: it leaves the heap for an
 unordered list, still burning, and turns to Ash at its last departure, which ``settle`` applies
-when the time is known to have passed it (a map, the end, or a full list); the model's end time
+when the time is known to have passed it (a map, the end, or a full list, which ``run_events``
+settles at the time of the event it is about to run, and which grows only when settling leaves too
+little of it free, ``list_too_full``); the model's end time
 counts these transitions too (``end_time_s`` in ``cellspace.py``). So a cell costs fewer than K
 heap events: 2.7 per ignition on the uniform benchmark, 4.9 on the 53-fuel patchwork (measured,
 docs/performance.md), where most events find that their target was ignited meanwhile by a faster
@@ -377,10 +379,10 @@ def _ignite_cell(cell, t, rows, cols, n_moves, slots, classes, tables, heap, smo
 
 @njit(**_INLINE)
 def _run_events(t_limit, at_least_one, rows, cols, n_moves, slots, classes, tables, heap, smoulder,
-               counters, result):  # fmt: skip
+               counters, marks, result):  # fmt: skip
     """Run every event before ``t_limit`` (and, with ``at_least_one``, the next one whatever its
     time). ``result`` gets [events run, time of the last]. Returns DONE, or NEED_ROOM when the heap
-    or the smouldering list might overflow."""
+    might overflow or the smouldering list, settled, is too full (``list_too_full``)."""
     h_key, h_ref, h_cell = heap
     heap_capacity = h_key.shape[0]
     smoulder_capacity = smoulder[0].shape[0]
@@ -393,7 +395,15 @@ def _run_events(t_limit, at_least_one, rows, cols, n_moves, slots, classes, tabl
         t = h_key[0]
         if t >= t_limit and not (at_least_one and sent == 0):
             break
-        if counters[SIZE] + room > heap_capacity or counters[SMOULDERING] + room + 1 > smoulder_capacity:
+        if counters[SMOULDERING] + room + 1 > smoulder_capacity:
+            # Settled here, at the time of the event about to run: a return to the caller per settle
+            # would cost more than the settle itself while the list is short.
+            settle(t, smoulder, counters, marks)
+            if _list_too_full(counters[SMOULDERING], room, smoulder_capacity):
+                result[0] = sent
+                result[1] = last_event
+                return NEED_ROOM
+        if counters[SIZE] + room > heap_capacity:
             result[0] = sent
             result[1] = last_event
             return NEED_ROOM
@@ -445,6 +455,21 @@ def _run_events(t_limit, at_least_one, rows, cols, n_moves, slots, classes, tabl
     result[0] = sent
     result[1] = last_event
     return DONE
+
+
+#: The smouldering list, once settled, must have a 1/LIST_SLACK of its capacity free (beyond an event's
+#: entries), or it is grown: settling reads every entry, so this bounds its cost to LIST_SLACK reads per
+#: entry added, and the list's unused capacity to 1/LIST_SLACK of it after the settle that grows it.
+LIST_SLACK = 8
+
+
+def list_too_full(count: int, room: int, capacity: int) -> bool:
+    """Whether a settled smouldering list of ``count`` entries in ``capacity`` must grow before an event
+    that may add ``room`` + 1 entries (plain Python, for the caller; compiled as ``_list_too_full``)."""
+    return LIST_SLACK * (count + room + 1) > (LIST_SLACK - 1) * capacity
+
+
+_list_too_full = njit(**_INLINE)(list_too_full)
 
 
 @njit(**_JIT)
@@ -602,11 +627,11 @@ def _compiled(n_moves: int) -> Front:
         _ignite_cell(cell, t, rows, cols, n_moves, slots, classes, tables, heap, smoulder, counters)
 
     @njit(**_JIT)
-    def run_events(t_limit, at_least_one, rows, cols, slots, classes, tables, heap, smoulder, counters,
+    def run_events(t_limit, at_least_one, rows, cols, slots, classes, tables, heap, smoulder, counters, marks,
                    result):  # fmt: skip
         fingerprint  # noqa: B018
         return _run_events(t_limit, at_least_one, rows, cols, n_moves, slots, classes, tables, heap,
-                           smoulder, counters, result)  # fmt: skip
+                           smoulder, counters, marks, result)  # fmt: skip
 
     @njit(**_JIT)
     def change_rates(t_change, distances, old_tables, new_tables, rows, cols, slots, heap, smoulder, cells, counters,

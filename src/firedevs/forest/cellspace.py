@@ -108,26 +108,23 @@ class CellSpaceState:
 
     def make_room(self, time_s: float) -> None:
         """Settle the smouldering cells up to ``time_s`` (a time the run has reached), then grow the
-        heap if it has no room for an event, and the list if it is more than 4/5 full: a settled list
-        then has a fifth of its capacity to fill before it is settled again (settling reads each entry
-        once, so this costs a few reads per entry added)."""
+        heap if it has no room for an event, and the list while it is too full (``_front.list_too_full``:
+        a settled list must have 1/8 of its capacity free; the front settles it itself when it is full)."""
         self.settle(time_s)
         room = self.n_moves  # as run_events checks: an event adds at most K entries, and its own cell
         while self.counters[_front.SIZE] + room > self.heap[0].shape[0]:
             self._grow("heap", _GROWTH * self.heap[0].shape[0])
-        while 5 * (self.counters[_front.SMOULDERING] + room + 1) > 4 * self.smoulder[0].shape[0]:
+        while _front.list_too_full(self.counters[_front.SMOULDERING], room, self.smoulder[0].shape[0]):
             self._grow("smoulder", _GROWTH * self.smoulder[0].shape[0])
 
     def _grow(self, which: str, capacity: float) -> None:
-        """Copy the entries of ``which`` (``heap`` or ``smoulder``) into arrays of ``capacity``, one array
-        at a time, each old one freed once copied, so that growing never holds two copies of all."""
-        arrays = list(getattr(self, which))
-        setattr(self, which, ())
-        for i, old in enumerate(arrays):
-            new = np.empty(math.ceil(capacity), dtype=old.dtype)
-            new[: old.shape[0]] = old
-            arrays[i] = new
-        setattr(self, which, tuple(arrays))
+        """Resize the arrays of ``which`` (``heap`` or ``smoulder``) to ``capacity`` entries in place, one
+        at a time: ``ndarray.resize`` is C's realloc, which extends a block where the memory after it is
+        free and otherwise moves it, so that the model never holds an old and a new copy of the entries
+        (copying them into new arrays did: at 60 x 60 the peak was the last growth, 1.6 KB above the end).
+        No view of these arrays is ever made (``refcheck=False`` would leave one pointing at freed memory)."""
+        for array in getattr(self, which):
+            array.resize(math.ceil(capacity), refcheck=False)
 
     def settle(self, time_s: float) -> None:
         _front.settle(time_s, self.smoulder, self.counters, self.marks)
@@ -150,7 +147,7 @@ class CellSpaceState:
         while True:
             status = self.front.run_events(
                 t_limit, at_least_one and sent == 0, self.rows, self.cols, self.slots,
-                self.classes, self.tables, self.heap, self.smoulder, self.counters, self.result,
+                self.classes, self.tables, self.heap, self.smoulder, self.counters, self.marks, self.result,
             )  # fmt: skip
             if self.result[0]:
                 sent += int(self.result[0])
@@ -221,9 +218,11 @@ def _done_bits(moves: int) -> type[np.unsignedinteger]:
     raise InvalidInputError(f"the atomic form's front holds at most 32 moves per cell, got {moves}")
 
 
-#: Entries of the heap and of the list at first, per move, and the factor by which each grows when full.
+#: Entries of the heap and of the list at first, per move, and the factor by which each grows when full:
+#: 1.125 rather than 1.25 leaves less capacity unused (at 60 x 60, 0.2 KB) for twice the growths, each a
+#: realloc of a few arrays (``_grow``), a cost no run shows.
 _INITIAL_ENTRIES = 4
-_GROWTH = 1.25
+_GROWTH = 1.125
 
 
 def _entries(capacity: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
