@@ -92,12 +92,20 @@ DONE = 0
 NEED_ROOM = 1
 
 #: counters[SIZE]: heap entries; [IGNITED]: cells ignited; [LARGEST]: most burning cells at once
-#: (heap and smouldering); [SMOULDERING]: entries of the smouldering list.
+#: (heap and smouldering); [SMOULDERING]: entries of the smouldering list; [EVENTS]: events run by the
+#: last ``run_events``.
 SIZE = 0
 IGNITED = 1
 LARGEST = 2
 SMOULDERING = 3
-COUNTERS = 4
+EVENTS = 4
+COUNTERS = 5
+#: marks[ASH]: the latest time a smouldering cell turned to Ash (a transition of the model); [LAST_EVENT]:
+#: the time of the last event ``run_events`` ran. (Two arrays, ints and floats, where there were three:
+#: each numpy array costs ~110 bytes of header.)
+ASH = 0
+LAST_EVENT = 1
+MARKS = 2
 
 #: An entry's cell and class share one int64: cell | class << _CLASS_SHIFT (a grid has fewer than
 #: 2^31 cells, a landscape fewer than 2^32 classes), so that running an entry reads no class index.
@@ -379,9 +387,9 @@ def _ignite_cell(cell, t, rows, cols, n_moves, slots, classes, tables, heap, smo
 
 @njit(**_INLINE)
 def _run_events(t_limit, at_least_one, rows, cols, n_moves, slots, classes, tables, heap, smoulder,
-               counters, marks, result):  # fmt: skip
+               counters, marks):  # fmt: skip
     """Run every event before ``t_limit`` (and, with ``at_least_one``, the next one whatever its
-    time). ``result`` gets [events run, time of the last]. Returns DONE, or NEED_ROOM when the heap
+    time). ``counters[EVENTS]`` and ``marks[LAST_EVENT]`` get the events run and the time of the last. Returns DONE, or NEED_ROOM when the heap
     might overflow or the smouldering list, settled, is too full (``list_too_full``)."""
     h_key, h_ref, h_cell = heap
     heap_capacity = h_key.shape[0]
@@ -400,12 +408,12 @@ def _run_events(t_limit, at_least_one, rows, cols, n_moves, slots, classes, tabl
             # would cost more than the settle itself while the list is short.
             settle(t, smoulder, counters, marks)
             if _list_too_full(counters[SMOULDERING], room, smoulder_capacity):
-                result[0] = sent
-                result[1] = last_event
+                counters[EVENTS] = sent
+                marks[LAST_EVENT] = last_event
                 return NEED_ROOM
         if counters[SIZE] + room > heap_capacity:
-            result[0] = sent
-            result[1] = last_event
+            counters[EVENTS] = sent
+            marks[LAST_EVENT] = last_event
             return NEED_ROOM
         packed, ref = h_cell[0], h_ref[0]
         cell = packed & _CELL_MASK
@@ -452,8 +460,8 @@ def _run_events(t_limit, at_least_one, rows, cols, n_moves, slots, classes, tabl
             _place(cell, k, ref, useful, last, t, heap, smoulder, counters)
         sent += 1
         last_event = t
-    result[0] = sent
-    result[1] = last_event
+    counters[EVENTS] = sent
+    marks[LAST_EVENT] = last_event
     return DONE
 
 
@@ -475,14 +483,14 @@ _list_too_full = njit(**_INLINE)(list_too_full)
 @njit(**_JIT)
 def settle(t, smoulder, counters, marks):
     """Smouldering cells whose last message has left by ``t`` turn to Ash, that is leave the list;
-    ``marks[0]`` keeps the latest such time (a transition of the model)."""
+    ``marks[ASH]`` keeps the latest such time (a transition of the model)."""
     s_last, s_ref, s_cell = smoulder
     n = counters[SMOULDERING]
     j = 0
     while j < n:
         if s_last[j] <= t and s_last[j] < np.inf:  # a message that never leaves keeps its cell burning
-            if s_last[j] > marks[0]:
-                marks[0] = s_last[j]
+            if s_last[j] > marks[ASH]:
+                marks[ASH] = s_last[j]
             n -= 1
             s_last[j], s_ref[j], s_cell[j] = s_last[n], s_ref[n], s_cell[n]
         else:
@@ -552,8 +560,8 @@ def _change_rates(t_change, distances, old_tables, new_tables, rows, cols, n_mov
         k = cells[j] >> _CLASS_SHIFT
         ref = _kept_ref(j)
         useful, last = _next(cell, k, ref, t_change, False, rows, cols, n_moves, new_tables, slots)
-        if useful == np.inf and last <= t_change and last > marks[0]:
-            marks[0] = last  # its last message left at the change: Ash then
+        if useful == np.inf and last <= t_change and last > marks[ASH]:
+            marks[ASH] = last  # its last message left at the change: Ash then
         _place(cell, k, ref, useful, last, t_change, heap, smoulder, counters)
 
 
@@ -627,11 +635,10 @@ def _compiled(n_moves: int) -> Front:
         _ignite_cell(cell, t, rows, cols, n_moves, slots, classes, tables, heap, smoulder, counters)
 
     @njit(**_JIT)
-    def run_events(t_limit, at_least_one, rows, cols, slots, classes, tables, heap, smoulder, counters, marks,
-                   result):  # fmt: skip
+    def run_events(t_limit, at_least_one, rows, cols, slots, classes, tables, heap, smoulder, counters, marks):
         fingerprint  # noqa: B018
         return _run_events(t_limit, at_least_one, rows, cols, n_moves, slots, classes, tables, heap,
-                           smoulder, counters, marks, result)  # fmt: skip
+                           smoulder, counters, marks)  # fmt: skip
 
     @njit(**_JIT)
     def change_rates(t_change, distances, old_tables, new_tables, rows, cols, slots, heap, smoulder, cells, counters,

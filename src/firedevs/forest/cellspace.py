@@ -41,7 +41,7 @@ class CellSpaceState:
 
     __slots__ = (
         "rows", "cols", "n_moves", "front", "landscape_rates", "weather_index", "slots", "classes",
-        "tables", "heap", "smoulder", "counters", "marks", "clock", "result",
+        "tables", "heap", "smoulder", "counters", "marks", "clock",
     )  # fmt: skip
 
     def __init__(self, scenario: Scenario, landscape_rates: LandscapeRates, precision: TimePrecision) -> None:
@@ -67,8 +67,7 @@ class CellSpaceState:
         self.slots = np.full(rows * cols, np.nan, dtype=np.dtype(precision.value))
         landscape_rates.mark_nonflammable(self.slots, _front.NONFLAMMABLE)
         self.counters = np.zeros(_front.COUNTERS, dtype=np.int64)
-        self.marks = np.full(1, -math.inf)  # latest time a smouldering cell turned to Ash
-        self.result = np.zeros(2)
+        self.marks = np.full(_front.MARKS, -math.inf)
         self.clock = 0.0
         # The front grows with the fire's perimeter, not its area: start small and grow on demand.
         self.heap = _entries(_INITIAL_ENTRIES * moves)
@@ -147,11 +146,11 @@ class CellSpaceState:
         while True:
             status = self.front.run_events(
                 t_limit, at_least_one and sent == 0, self.rows, self.cols, self.slots,
-                self.classes, self.tables, self.heap, self.smoulder, self.counters, self.marks, self.result,
+                self.classes, self.tables, self.heap, self.smoulder, self.counters, self.marks,
             )  # fmt: skip
-            if self.result[0]:
-                sent += int(self.result[0])
-                last = float(self.result[1])
+            if self.counters[_front.EVENTS]:
+                sent += int(self.counters[_front.EVENTS])
+                last = float(self.marks[_front.LAST_EVENT])
             if status == _front.DONE:
                 return sent, last
             self.make_room(last)
@@ -194,7 +193,7 @@ class CellSpaceState:
         event, or a later message the front did not run as an event (one toward a burning
         neighbour, or a smouldering cell's last)."""
         latest = self.messages_sent(time_s)[2]
-        return max(self.clock, latest, float(self.marks[0]))
+        return max(self.clock, latest, float(self.marks[_front.ASH]))
 
     @property
     def largest_front(self) -> int:

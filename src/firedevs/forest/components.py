@@ -12,7 +12,7 @@ from firedevs.forest.scenario import Scenario
 from firedevs.forest.spread import SiteClass, SpreadAnswer, WeatherChange
 
 
-@dataclasses.dataclass(frozen=True)
+@dataclasses.dataclass(frozen=True, slots=True)
 class IgnitionOrder:
     """Cells (row-major indices) to ignite at ``time_s``."""
 
@@ -20,7 +20,7 @@ class IgnitionOrder:
     cells: frozenset[int]
 
 
-@dataclasses.dataclass(frozen=True)
+@dataclasses.dataclass(frozen=True, slots=True)
 class SpreadRequest:
     """A burning cell asking the Rothermel model for its spread, with its own parameters (its site:
     fuel, slope, aspect) under the weather it knows."""
@@ -30,7 +30,7 @@ class SpreadRequest:
     weather: WeatherChange
 
 
-@dataclasses.dataclass(frozen=True)
+@dataclasses.dataclass(frozen=True, slots=True)
 class RatesTable:
     """The landscape's rates under the weather entry ``weather_index``, in force from ``time_s``:
     row k of ``rates_mps`` (classes, K) holds the rates (m/s) toward the K neighbours of site class k

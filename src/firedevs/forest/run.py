@@ -44,6 +44,8 @@ class Progress(Protocol):
 class _CoupledReader:
     """Reads arrival times and map phases off the ForestCell states of the coupled form."""
 
+    __slots__ = ("space", "burning_by_sent")
+
     def __init__(self, space: ForestCellSpace, neighbourhood: Neighbourhood) -> None:
         self.space = space
         self.burning_by_sent = burning_phases(neighbourhood)
@@ -80,6 +82,8 @@ class _CoupledReader:
 
 class _AtomicReader:
     """Reads arrival times and map phases off the ForestCellSpace atomic's arrays."""
+
+    __slots__ = ("space", "burning_by_sent")
 
     def __init__(self, space: ForestCellSpaceAtomic, neighbourhood: Neighbourhood) -> None:
         self.space = space
