@@ -157,8 +157,7 @@ def worker(case: str, side: int) -> dict[str, Any]:
         "landscape_layers_bytes_per_cell": sum(_layer_bytes(layer) for layer in
                                                (landscape.fuel, landscape.slope, landscape.aspect_deg)) / cells,
         "site_classes": rates.class_count,
-        "rates_table_bytes": int(rates.rates_mps.nbytes + rates.ros_max_mps.nbytes + rates.direction_deg.nbytes
-                                 + rates.length_to_breadth.nbytes),
+        "rates_table_bytes": int(rates.rates_mps.nbytes + rates.head_fire.nbytes),
         "largest_front_cells": state.largest_front,
         "peak_rss_mib": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0,
     }  # fmt: skip

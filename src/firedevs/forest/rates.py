@@ -44,28 +44,48 @@ MAX_CLASSES = 2**20
 _CHUNK_CELLS = 1 << 22
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, slots=True)
 class LandscapeRates:
     """Site classes of a landscape and their fire behaviour under each weather entry.
 
     ``classes``: per cell (row-major, flat), its class, or `no_class` for nonflammable cells (a
-    broadcast view when every cell is of one class). ``fuel_code``, ``slope_deg``, ``aspect_deg``:
-    per class, its triple. ``rates_mps``: (weather entries, classes, K) rates toward the K moves of
-    ``neighbourhood`` in the order of ``offsets`` (N, NE, E, SE, S, SW, W, NW for the 8; spec eqs.
-    1-2); ``ros_max_mps``, ``direction_deg``, ``length_to_breadth``: (weather entries, classes), the
-    head fire of each class. ``distances_m``: the K centre-to-centre distances.
+    broadcast view when every cell is of one class). ``fuel_code`` and ``site_deg`` (2, classes:
+    slope, aspect; ``slope_deg`` and ``aspect_deg`` are its rows): per class, its triple. ``rates_mps``:
+    (weather entries, classes, K) rates toward the K moves of ``neighbourhood`` in the order of
+    ``offsets`` (N, NE, E, SE, S, SW, W, NW for the 8; spec eqs. 1-2); ``head_fire`` (3, weather
+    entries, classes; ``ros_max_mps``, ``direction_deg`` and ``length_to_breadth`` are its planes): the
+    head fire of each class. ``distances_m``: the K centre-to-centre distances. The per-class values
+    share arrays by dtype because each numpy array costs ~110 bytes of header, the model's largest
+    fixed cost at small grids after the simulator.
     """
 
     classes: np.ndarray
     fuel_code: np.ndarray
-    slope_deg: np.ndarray
-    aspect_deg: np.ndarray
+    site_deg: np.ndarray
     rates_mps: np.ndarray
-    ros_max_mps: np.ndarray
-    direction_deg: np.ndarray
-    length_to_breadth: np.ndarray
+    head_fire: np.ndarray
     distances_m: np.ndarray
     neighbourhood: Neighbourhood = Neighbourhood.MOORE_8
+
+    @property
+    def slope_deg(self) -> np.ndarray:
+        return self.site_deg[0]
+
+    @property
+    def aspect_deg(self) -> np.ndarray:
+        return self.site_deg[1]
+
+    @property
+    def ros_max_mps(self) -> np.ndarray:
+        return self.head_fire[0]
+
+    @property
+    def direction_deg(self) -> np.ndarray:
+        return self.head_fire[1]
+
+    @property
+    def length_to_breadth(self) -> np.ndarray:
+        return self.head_fire[2]
 
     @property
     def offsets(self) -> tuple[tuple[int, int], ...]:
@@ -180,16 +200,17 @@ def landscape_rates(scenario: Scenario) -> LandscapeRates:
     """Classify the scenario's landscape and compute every class's rates under every weather entry."""
     landscape = scenario.cell_landscape()
     classes, fuel_code, slope, aspect = classify(landscape)
-    slope_deg = _slope_deg(landscape, slope)
-    aspect_deg = np.asarray(aspect, dtype=np.float64)
+    count = fuel_code.shape[0]
+    site_deg = np.empty((2, count))
+    site_deg[0], site_deg[1] = _slope_deg(landscape, slope), aspect
+    slope_deg, aspect_deg = site_deg
     weather = scenario.weather
     options = scenario.spread_options()
-    count = fuel_code.shape[0]
     neighbourhood = scenario.neighbourhood
     rates = np.zeros((len(weather), count, len(neighbour_offsets(neighbourhood))))
-    ros = np.zeros((len(weather), count))
-    direction = np.zeros((len(weather), count))
-    lw = np.ones((len(weather), count))
+    head_fire = np.zeros((3, len(weather), count))
+    ros, direction, lw = head_fire
+    lw[...] = 1.0
     if count:
         for k, entry in enumerate(weather):
             moisture = scenario.moisture if entry.moisture is None else entry.moisture  # the entry's own, if any
@@ -208,12 +229,9 @@ def landscape_rates(scenario: Scenario) -> LandscapeRates:
     return LandscapeRates(
         classes=classes,
         fuel_code=fuel_code,
-        slope_deg=slope_deg,
-        aspect_deg=aspect_deg,
+        site_deg=site_deg,
         rates_mps=rates,
-        ros_max_mps=ros,
-        direction_deg=direction,
-        length_to_breadth=lw,
+        head_fire=head_fire,
         distances_m=neighbour_distances_m(landscape.cell_size_m, neighbourhood),
         neighbourhood=neighbourhood,
     )
