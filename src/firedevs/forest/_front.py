@@ -465,16 +465,23 @@ def _run_events(t_limit, at_least_one, rows, cols, n_moves, slots, classes, tabl
     return DONE
 
 
-#: The smouldering list, once settled, must have a 1/LIST_SLACK of its capacity free (beyond an event's
+#: The smouldering list, once settled, must have 1/LIST_SLACK of its capacity free (beyond an event's
 #: entries), or it is grown: settling reads every entry, so this bounds its cost to LIST_SLACK reads per
-#: entry added, and the list's unused capacity to 1/LIST_SLACK of it after the settle that grows it.
-LIST_SLACK = 8
+#: entry added, and the list's unused capacity to 1/LIST_SLACK of it after the settle that grows it. A
+#: short list (below SHORT_LIST entries, 96 KB) is kept 1/SHORT_LIST_SLACK free instead: its unused
+#: capacity is then a visible share of a small grid's bytes (paper-60: 0.2 B/cell between 1/5 and 1/8),
+#: and settling it costs microseconds either way; a long one 1/5 free, which on the 9 x 10^6-cell
+#: patchwork cost 2 to 4 % less CPU time than 1/8 (side by side, docs/performance.md).
+LIST_SLACK = 5
+SHORT_LIST = 4096
+SHORT_LIST_SLACK = 8
 
 
 def list_too_full(count: int, room: int, capacity: int) -> bool:
     """Whether a settled smouldering list of ``count`` entries in ``capacity`` must grow before an event
     that may add ``room`` + 1 entries (plain Python, for the caller; compiled as ``_list_too_full``)."""
-    return LIST_SLACK * (count + room + 1) > (LIST_SLACK - 1) * capacity
+    slack = SHORT_LIST_SLACK if capacity < SHORT_LIST else LIST_SLACK
+    return slack * (count + room + 1) > (slack - 1) * capacity
 
 
 _list_too_full = njit(**_INLINE)(list_too_full)

@@ -108,7 +108,8 @@ class CellSpaceState:
     def make_room(self, time_s: float) -> None:
         """Settle the smouldering cells up to ``time_s`` (a time the run has reached), then grow the
         heap if it has no room for an event, and the list while it is too full (``_front.list_too_full``:
-        a settled list must have 1/8 of its capacity free; the front settles it itself when it is full)."""
+        a settled list must have 1/8 of its capacity free while short, 1/5 once long; the front settles it
+        itself when it is full)."""
         self.settle(time_s)
         room = self.n_moves  # as run_events checks: an event adds at most K entries, and its own cell
         while self.counters[_front.SIZE] + room > self.heap[0].shape[0]:
