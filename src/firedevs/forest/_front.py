@@ -87,9 +87,11 @@ from firedevs.forest.spread import move_paths
 #: clear; an unburned cell's is NaN, or minus its claim (``_claim``; -0.0 for a claim at 0 s).
 NONFLAMMABLE = -np.inf
 
-#: Status of a run: it stopped at the time limit, or the heap or the smouldering list must grow.
+#: Status of a run: it stopped at the time limit, or the heap or the smouldering list must grow; (inside
+#: ``_run_events``) the list must be settled.
 DONE = 0
 NEED_ROOM = 1
+LIST_FULL = 2
 
 #: counters[SIZE]: heap entries; [IGNITED]: cells ignited; [LARGEST]: most burning cells at once
 #: (heap and smouldering); [SMOULDERING]: entries of the smouldering list; [EVENTS]: events run by the
@@ -389,8 +391,34 @@ def _ignite_cell(cell, t, rows, cols, n_moves, slots, classes, tables, heap, smo
 def _run_events(t_limit, at_least_one, rows, cols, n_moves, slots, classes, tables, heap, smoulder,
                counters, marks):  # fmt: skip
     """Run every event before ``t_limit`` (and, with ``at_least_one``, the next one whatever its
-    time). ``counters[EVENTS]`` and ``marks[LAST_EVENT]`` get the events run and the time of the last. Returns DONE, or NEED_ROOM when the heap
-    might overflow or the smouldering list, settled, is too full (``list_too_full``)."""
+    time). ``counters[EVENTS]`` and ``marks[LAST_EVENT]`` get the events run and the time of the last.
+    Returns DONE, or NEED_ROOM when the heap or the smouldering list, settled, is too full
+    (``list_too_full``). The list is settled here, at the time of the event about to run, outside the
+    loop over events (``_run_until_full``), whose code stays free of calls: a return to the caller per
+    settle would cost more than the settle itself while the list is short."""
+    events = 0
+    last_event = -np.inf
+    while True:
+        status = _run_until_full(t_limit, at_least_one and events == 0, rows, cols, n_moves, slots, classes,
+                                 tables, heap, smoulder, counters, marks)  # fmt: skip
+        if counters[EVENTS]:
+            events += counters[EVENTS]
+            last_event = marks[LAST_EVENT]
+        if status != LIST_FULL:
+            break
+        settle(heap[0][0], smoulder, counters, marks)
+        if _list_too_full(counters[SMOULDERING], n_moves, smoulder[0].shape[0]):
+            status = NEED_ROOM
+            break
+    counters[EVENTS] = events
+    marks[LAST_EVENT] = last_event
+    return status
+
+
+@njit(**_INLINE)
+def _run_until_full(t_limit, at_least_one, rows, cols, n_moves, slots, classes, tables, heap, smoulder,
+                    counters, marks):  # fmt: skip
+    """``_run_events`` until the heap (NEED_ROOM) or the smouldering list (LIST_FULL) may overflow."""
     h_key, h_ref, h_cell = heap
     heap_capacity = h_key.shape[0]
     smoulder_capacity = smoulder[0].shape[0]
@@ -403,18 +431,14 @@ def _run_events(t_limit, at_least_one, rows, cols, n_moves, slots, classes, tabl
         t = h_key[0]
         if t >= t_limit and not (at_least_one and sent == 0):
             break
-        if counters[SMOULDERING] + room + 1 > smoulder_capacity:
-            # Settled here, at the time of the event about to run: a return to the caller per settle
-            # would cost more than the settle itself while the list is short.
-            settle(t, smoulder, counters, marks)
-            if _list_too_full(counters[SMOULDERING], room, smoulder_capacity):
-                counters[EVENTS] = sent
-                marks[LAST_EVENT] = last_event
-                return NEED_ROOM
         if counters[SIZE] + room > heap_capacity:
             counters[EVENTS] = sent
             marks[LAST_EVENT] = last_event
             return NEED_ROOM
+        if counters[SMOULDERING] + room + 1 > smoulder_capacity:
+            counters[EVENTS] = sent
+            marks[LAST_EVENT] = last_event
+            return LIST_FULL
         packed, ref = h_cell[0], h_ref[0]
         cell = packed & _CELL_MASK
         k = packed >> _CLASS_SHIFT
