@@ -30,7 +30,9 @@ exact without the events: a burning cell has sent, at time t, the messages whose
 or before t (``messages_sent``). A neighbour once ignited is never unburned again, so a skip
 decided now stays right. A cell with no useful message left *smoulders*: it leaves the heap for an
 unordered list, still burning, and turns to Ash at its last departure, which ``settle`` applies
-when the time is known to have passed it (a map, the end, or a full list); the model's end time
+when the time is known to have passed it (a map, the end, or a full list, which ``run_events``
+settles at the time of the event it is about to run, and which grows only when settling leaves too
+little of it free, ``list_too_full``); the model's end time
 counts these transitions too (``end_time_s`` in ``cellspace.py``). So a cell costs fewer than K
 heap events: 2.7 per ignition on the uniform benchmark, 4.9 on the 53-fuel patchwork (measured,
 docs/performance.md), where most events find that their target was ignited meanwhile by a faster
@@ -85,17 +87,27 @@ from firedevs.forest.spread import move_paths
 #: clear; an unburned cell's is NaN, or minus its claim (``_claim``; -0.0 for a claim at 0 s).
 NONFLAMMABLE = -np.inf
 
-#: Status of a run: it stopped at the time limit, or the heap or the smouldering list must grow.
+#: Status of a run: it stopped at the time limit, or the heap or the smouldering list must grow; (inside
+#: ``_run_events``) the list must be settled.
 DONE = 0
 NEED_ROOM = 1
+LIST_FULL = 2
 
 #: counters[SIZE]: heap entries; [IGNITED]: cells ignited; [LARGEST]: most burning cells at once
-#: (heap and smouldering); [SMOULDERING]: entries of the smouldering list.
+#: (heap and smouldering); [SMOULDERING]: entries of the smouldering list; [EVENTS]: events run by the
+#: last ``run_events``.
 SIZE = 0
 IGNITED = 1
 LARGEST = 2
 SMOULDERING = 3
-COUNTERS = 4
+EVENTS = 4
+COUNTERS = 5
+#: marks[ASH]: the latest time a smouldering cell turned to Ash (a transition of the model); [LAST_EVENT]:
+#: the time of the last event ``run_events`` ran. (Two arrays, ints and floats, where there were three:
+#: each numpy array costs ~110 bytes of header.)
+ASH = 0
+LAST_EVENT = 1
+MARKS = 2
 
 #: An entry's cell and class share one int64: cell | class << _CLASS_SHIFT (a grid has fewer than
 #: 2^31 cells, a landscape fewer than 2^32 classes), so that running an entry reads no class index.
@@ -377,10 +389,36 @@ def _ignite_cell(cell, t, rows, cols, n_moves, slots, classes, tables, heap, smo
 
 @njit(**_INLINE)
 def _run_events(t_limit, at_least_one, rows, cols, n_moves, slots, classes, tables, heap, smoulder,
-               counters, result):  # fmt: skip
+               counters, marks):  # fmt: skip
     """Run every event before ``t_limit`` (and, with ``at_least_one``, the next one whatever its
-    time). ``result`` gets [events run, time of the last]. Returns DONE, or NEED_ROOM when the heap
-    or the smouldering list might overflow."""
+    time). ``counters[EVENTS]`` and ``marks[LAST_EVENT]`` get the events run and the time of the last.
+    Returns DONE, or NEED_ROOM when the heap or the smouldering list, settled, is too full
+    (``list_too_full``). The list is settled here, at the time of the event about to run, outside the
+    loop over events (``_run_until_full``), whose code stays free of calls: a return to the caller per
+    settle would cost more than the settle itself while the list is short."""
+    events = 0
+    last_event = -np.inf
+    while True:
+        status = _run_until_full(t_limit, at_least_one and events == 0, rows, cols, n_moves, slots, classes,
+                                 tables, heap, smoulder, counters, marks)  # fmt: skip
+        if counters[EVENTS]:
+            events += counters[EVENTS]
+            last_event = marks[LAST_EVENT]
+        if status != LIST_FULL:
+            break
+        settle(heap[0][0], smoulder, counters, marks)
+        if _list_too_full(counters[SMOULDERING], n_moves, smoulder[0].shape[0]):
+            status = NEED_ROOM
+            break
+    counters[EVENTS] = events
+    marks[LAST_EVENT] = last_event
+    return status
+
+
+@njit(**_INLINE)
+def _run_until_full(t_limit, at_least_one, rows, cols, n_moves, slots, classes, tables, heap, smoulder,
+                    counters, marks):  # fmt: skip
+    """``_run_events`` until the heap (NEED_ROOM) or the smouldering list (LIST_FULL) may overflow."""
     h_key, h_ref, h_cell = heap
     heap_capacity = h_key.shape[0]
     smoulder_capacity = smoulder[0].shape[0]
@@ -393,10 +431,14 @@ def _run_events(t_limit, at_least_one, rows, cols, n_moves, slots, classes, tabl
         t = h_key[0]
         if t >= t_limit and not (at_least_one and sent == 0):
             break
-        if counters[SIZE] + room > heap_capacity or counters[SMOULDERING] + room + 1 > smoulder_capacity:
-            result[0] = sent
-            result[1] = last_event
+        if counters[SIZE] + room > heap_capacity:
+            counters[EVENTS] = sent
+            marks[LAST_EVENT] = last_event
             return NEED_ROOM
+        if counters[SMOULDERING] + room + 1 > smoulder_capacity:
+            counters[EVENTS] = sent
+            marks[LAST_EVENT] = last_event
+            return LIST_FULL
         packed, ref = h_cell[0], h_ref[0]
         cell = packed & _CELL_MASK
         k = packed >> _CLASS_SHIFT
@@ -442,22 +484,44 @@ def _run_events(t_limit, at_least_one, rows, cols, n_moves, slots, classes, tabl
             _place(cell, k, ref, useful, last, t, heap, smoulder, counters)
         sent += 1
         last_event = t
-    result[0] = sent
-    result[1] = last_event
+    counters[EVENTS] = sent
+    marks[LAST_EVENT] = last_event
     return DONE
+
+
+#: The smouldering list, once settled, must have 1/LIST_SLACK of its capacity free (beyond an event's
+#: entries), or it is grown: settling reads every entry, so this bounds its cost to LIST_SLACK reads per
+#: entry added, and the list's unused capacity to 1/LIST_SLACK of it after the settle that grows it. A
+#: short list (below SHORT_LIST entries, 96 KB) is kept 1/SHORT_LIST_SLACK free instead: its unused
+#: capacity is then a visible share of a small grid's bytes (paper-60: 0.2 B/cell between 1/5 and 1/8),
+#: and settling it costs microseconds either way; a long one 1/5 free, which on the 9 x 10^6-cell
+#: patchwork cost 2 to 4 % less CPU time than 1/8 (side by side, docs/performance.md).
+LIST_SLACK = 5
+SHORT_LIST = 4096
+SHORT_LIST_SLACK = 8
+
+
+def list_too_full(count: int, room: int, capacity: int) -> bool:
+    """Whether a settled smouldering list of ``count`` entries in ``capacity`` must grow before an event
+    that may add ``room`` + 1 entries (plain Python, for the caller; compiled as ``_list_too_full``)."""
+    slack = SHORT_LIST_SLACK if capacity < SHORT_LIST else LIST_SLACK
+    return slack * (count + room + 1) > (slack - 1) * capacity
+
+
+_list_too_full = njit(**_INLINE)(list_too_full)
 
 
 @njit(**_JIT)
 def settle(t, smoulder, counters, marks):
     """Smouldering cells whose last message has left by ``t`` turn to Ash, that is leave the list;
-    ``marks[0]`` keeps the latest such time (a transition of the model)."""
+    ``marks[ASH]`` keeps the latest such time (a transition of the model)."""
     s_last, s_ref, s_cell = smoulder
     n = counters[SMOULDERING]
     j = 0
     while j < n:
         if s_last[j] <= t and s_last[j] < np.inf:  # a message that never leaves keeps its cell burning
-            if s_last[j] > marks[0]:
-                marks[0] = s_last[j]
+            if s_last[j] > marks[ASH]:
+                marks[ASH] = s_last[j]
             n -= 1
             s_last[j], s_ref[j], s_cell[j] = s_last[n], s_ref[n], s_cell[n]
         else:
@@ -527,8 +591,8 @@ def _change_rates(t_change, distances, old_tables, new_tables, rows, cols, n_mov
         k = cells[j] >> _CLASS_SHIFT
         ref = _kept_ref(j)
         useful, last = _next(cell, k, ref, t_change, False, rows, cols, n_moves, new_tables, slots)
-        if useful == np.inf and last <= t_change and last > marks[0]:
-            marks[0] = last  # its last message left at the change: Ash then
+        if useful == np.inf and last <= t_change and last > marks[ASH]:
+            marks[ASH] = last  # its last message left at the change: Ash then
         _place(cell, k, ref, useful, last, t_change, heap, smoulder, counters)
 
 
@@ -602,11 +666,10 @@ def _compiled(n_moves: int) -> Front:
         _ignite_cell(cell, t, rows, cols, n_moves, slots, classes, tables, heap, smoulder, counters)
 
     @njit(**_JIT)
-    def run_events(t_limit, at_least_one, rows, cols, slots, classes, tables, heap, smoulder, counters,
-                   result):  # fmt: skip
+    def run_events(t_limit, at_least_one, rows, cols, slots, classes, tables, heap, smoulder, counters, marks):
         fingerprint  # noqa: B018
         return _run_events(t_limit, at_least_one, rows, cols, n_moves, slots, classes, tables, heap,
-                           smoulder, counters, result)  # fmt: skip
+                           smoulder, counters, marks)  # fmt: skip
 
     @njit(**_JIT)
     def change_rates(t_change, distances, old_tables, new_tables, rows, cols, slots, heap, smoulder, cells, counters,

@@ -41,7 +41,7 @@ class CellSpaceState:
 
     __slots__ = (
         "rows", "cols", "n_moves", "front", "landscape_rates", "weather_index", "slots", "classes",
-        "tables", "heap", "smoulder", "counters", "marks", "clock", "result",
+        "tables", "heap", "smoulder", "counters", "marks", "clock",
     )  # fmt: skip
 
     def __init__(self, scenario: Scenario, landscape_rates: LandscapeRates, precision: TimePrecision) -> None:
@@ -67,8 +67,7 @@ class CellSpaceState:
         self.slots = np.full(rows * cols, np.nan, dtype=np.dtype(precision.value))
         landscape_rates.mark_nonflammable(self.slots, _front.NONFLAMMABLE)
         self.counters = np.zeros(_front.COUNTERS, dtype=np.int64)
-        self.marks = np.full(1, -math.inf)  # latest time a smouldering cell turned to Ash
-        self.result = np.zeros(2)
+        self.marks = np.full(_front.MARKS, -math.inf)
         self.clock = 0.0
         # The front grows with the fire's perimeter, not its area: start small and grow on demand.
         self.heap = _entries(_INITIAL_ENTRIES * moves)
@@ -108,26 +107,24 @@ class CellSpaceState:
 
     def make_room(self, time_s: float) -> None:
         """Settle the smouldering cells up to ``time_s`` (a time the run has reached), then grow the
-        heap if it has no room for an event, and the list if it is more than 4/5 full: a settled list
-        then has a fifth of its capacity to fill before it is settled again (settling reads each entry
-        once, so this costs a few reads per entry added)."""
+        heap if it has no room for an event, and the list while it is too full (``_front.list_too_full``:
+        a settled list must have 1/8 of its capacity free while short, 1/5 once long; the front settles it
+        itself when it is full)."""
         self.settle(time_s)
         room = self.n_moves  # as run_events checks: an event adds at most K entries, and its own cell
         while self.counters[_front.SIZE] + room > self.heap[0].shape[0]:
             self._grow("heap", _GROWTH * self.heap[0].shape[0])
-        while 5 * (self.counters[_front.SMOULDERING] + room + 1) > 4 * self.smoulder[0].shape[0]:
+        while _front.list_too_full(self.counters[_front.SMOULDERING], room, self.smoulder[0].shape[0]):
             self._grow("smoulder", _GROWTH * self.smoulder[0].shape[0])
 
     def _grow(self, which: str, capacity: float) -> None:
-        """Copy the entries of ``which`` (``heap`` or ``smoulder``) into arrays of ``capacity``, one array
-        at a time, each old one freed once copied, so that growing never holds two copies of all."""
-        arrays = list(getattr(self, which))
-        setattr(self, which, ())
-        for i, old in enumerate(arrays):
-            new = np.empty(math.ceil(capacity), dtype=old.dtype)
-            new[: old.shape[0]] = old
-            arrays[i] = new
-        setattr(self, which, tuple(arrays))
+        """Resize the arrays of ``which`` (``heap`` or ``smoulder``) to ``capacity`` entries in place, one
+        at a time: ``ndarray.resize`` is C's realloc, which extends a block where the memory after it is
+        free and otherwise moves it, so that the model never holds an old and a new copy of the entries
+        (copying them into new arrays did: at 60 x 60 the peak was the last growth, 1.6 KB above the end).
+        No view of these arrays is ever made (``refcheck=False`` would leave one pointing at freed memory)."""
+        for array in getattr(self, which):
+            array.resize(math.ceil(capacity), refcheck=False)
 
     def settle(self, time_s: float) -> None:
         _front.settle(time_s, self.smoulder, self.counters, self.marks)
@@ -150,11 +147,11 @@ class CellSpaceState:
         while True:
             status = self.front.run_events(
                 t_limit, at_least_one and sent == 0, self.rows, self.cols, self.slots,
-                self.classes, self.tables, self.heap, self.smoulder, self.counters, self.result,
+                self.classes, self.tables, self.heap, self.smoulder, self.counters, self.marks,
             )  # fmt: skip
-            if self.result[0]:
-                sent += int(self.result[0])
-                last = float(self.result[1])
+            if self.counters[_front.EVENTS]:
+                sent += int(self.counters[_front.EVENTS])
+                last = float(self.marks[_front.LAST_EVENT])
             if status == _front.DONE:
                 return sent, last
             self.make_room(last)
@@ -197,7 +194,7 @@ class CellSpaceState:
         event, or a later message the front did not run as an event (one toward a burning
         neighbour, or a smouldering cell's last)."""
         latest = self.messages_sent(time_s)[2]
-        return max(self.clock, latest, float(self.marks[0]))
+        return max(self.clock, latest, float(self.marks[_front.ASH]))
 
     @property
     def largest_front(self) -> int:
@@ -221,9 +218,11 @@ def _done_bits(moves: int) -> type[np.unsignedinteger]:
     raise InvalidInputError(f"the atomic form's front holds at most 32 moves per cell, got {moves}")
 
 
-#: Entries of the heap and of the list at first, per move, and the factor by which each grows when full.
+#: Entries of the heap and of the list at first, per move, and the factor by which each grows when full:
+#: 1.125 rather than 1.25 leaves less capacity unused (at 60 x 60, 0.2 KB) for twice the growths, each a
+#: realloc of a few arrays (``_grow``), a cost no run shows.
 _INITIAL_ENTRIES = 4
-_GROWTH = 1.25
+_GROWTH = 1.125
 
 
 def _entries(capacity: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
