@@ -18,8 +18,8 @@ landscape's synthesis (``landscape_s``) and the model's build (``build_s``: site
 tables, per-cell arrays). Ignitions per second = cells ignited / ``simulate_s``; on a shared
 machine ``ignitions_per_cpu_s`` (over the process's CPU time while it simulates) is the steadier
 figure, since other processes' load stretches the wall time but not the CPU time.
-``bytes_per_cell`` is the model's own state (``CellSpaceState.model_nbytes``: arrival times and
-phase, the front at its largest capacity) over the cells;
+``bytes_per_cell`` is the model's own state (``CellSpaceState.model_nbytes``: one slot per cell,
+the front at its largest capacity) over the cells;
 the class index (the model's landscape layer), the scenario's layers and the Rothermel model's
 rates table are reported apart.
 

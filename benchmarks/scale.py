@@ -39,14 +39,10 @@ FRONT_MODULE = "benchmarks.front"
 CASES = ("uniform", "patchwork")
 DECADES = (4, 5, 6, 7, 8)
 BILLION = 10**9
-# --billion's estimate: float32 arrival + phase (5 B), the result's float64 arrivals (8 B), per cell.
-BILLION_BYTES_PER_CELL = 13
+# --billion's estimate per cell: the float32 slot (4 B) and the result's float64 arrivals (8 B).
+BILLION_BYTES_PER_CELL = 12
 BILLION_MARGIN_BYTES = 2 * 2**30
 GIB = 2**30
-
-
-
-
 
 
 def measure_all(max_cells: int, billion: bool) -> dict[str, Any]:

@@ -394,7 +394,7 @@ def test_an_ignition_at_minus_zero_is_at_zero_and_a_negative_time_is_refused() -
     neighbours unlit. A negative time would read as a claim, or as a kept row of a weather change."""
     scenario = BUILTIN_SCENARIOS["paper-60"]  # its igniter is not built: the state is driven directly
     state = CellSpaceState(scenario, landscape_rates(scenario), TimePrecision.FLOAT64)
-    state.change_weather(0.0, 0)
+    state.change_weather(0.0, state.landscape_rates.rates_mps[0])
     state.ignite(30 * 60 + 30, -0.0)
     state.run(math.inf, at_least_one=False)
     arrival = state.arrival
@@ -454,3 +454,15 @@ def test_changed_move_tables_are_not_run_from_a_stale_cache(tmp_path) -> None:
     burned = [subprocess.run([sys.executable, "-c", _STALE_CACHE_PROBE, kind], env=env, capture_output=True, text=True,
                              check=True).stdout.split()[-1] for kind in ("mutant", "real")]  # fmt: skip
     assert burned == ["72", "0"]
+
+
+@pytest.mark.parametrize("cell", [-1, 3600, 10**12])
+def test_an_ignition_outside_the_grid_is_refused(cell: int) -> None:
+    """The compiled front reads its arrays without bounds checks: cell 3600 of a 3,600-cell grid read past
+    the slots, and -1 lit the last cell. Catches a state that hands the order's index on unchecked."""
+    scenario = BUILTIN_SCENARIOS["paper-60"]
+    state = CellSpaceState(scenario, landscape_rates(scenario), TimePrecision.FLOAT64)
+    state.change_weather(0.0, state.landscape_rates.rates_mps[0])
+    with pytest.raises(InvalidInputError, match=r"ignition cell: must be a row-major index in \[0, 3600\)"):
+        state.ignite(cell, 0.0)
+    assert state.ignited_count == 0

@@ -155,6 +155,7 @@ def test_summary(tmp_path: Path) -> None:
     assert summary["rasters"] == {"arrival_time_s": "arrival_time.tif", "spread_rate_mps": "spread_rate.tif",
                                   "fireline_intensity_kw_m": "fireline_intensity.tif"}
     assert (summary["wall_s"], summary["simulate_s"], summary["build_s"]) == (1.5, 1.0, 0.25)
+    assert summary["compile_s"] == 0.0  # the hand-made result's default: it compiled nothing
     assert summary["peak_rss_mib"] == 123.4 and summary["bytes_per_cell"] == 10.0 and summary["model_bytes"] == 120
     assert summary["ascii_grids"] == {"arrival_time_min": "arrival_time.asc"}
     assert summary["perimeters"] == "perimeters.geojson"
@@ -203,6 +204,14 @@ def test_table() -> None:
     assert "hand-made, atomic form: 3 x 4 cells of 2 m, 8 neighbours" in table
     assert f"{5 * CELL_HA:.4f}" in table and f"{7 * CELL_HA:.4f}" in table
     assert "75 s" in table and "10 of 12" in table and "123.4 MiB" in table and "10.0 bytes per cell" in table
+
+
+def test_table_shows_the_compilation_apart() -> None:
+    """A first run spends seconds in numba's compilation, which wall_s leaves out: the table says so, rather
+    than a wall time of milliseconds for a command that took 25 s. Nothing is shown when nothing compiled."""
+    lines = format_table(result(compile_s=8.25)).splitlines()
+    assert any(line.split()[:3] == ["compilation", "8.250", "s"] for line in lines)
+    assert not any(line.startswith("compilation") for line in format_table(result()).splitlines())
 
 
 def test_table_keeps_late_times_apart() -> None:

@@ -34,9 +34,9 @@ when the time is known to have passed it (a map, the end, or a full list, which 
 settles at the time of the event it is about to run, and which grows only when settling leaves too
 little of it free, ``list_too_full``); the model's end time
 counts these transitions too (``end_time_s`` in ``cellspace.py``). So a cell costs fewer than K
-heap events: 2.7 per ignition on the uniform benchmark, 4.9 on the 53-fuel patchwork (measured,
-docs/performance.md), where most events find that their target was ignited meanwhile by a faster
-neighbour and only re-key the cell.
+heap events: 1.86 per ignition on a uniform landscape, 1.09 on the 53-fuel patchwork (1,000 x 1,000
+cells, measured with the claims, docs/performance.md), where most events would otherwise find that
+their target was ignited meanwhile by a faster neighbour and only re-key the cell.
 
 Most of those are cut by *claims* (``_claim``), Dijkstra's tentative distances kept in the slot
 an unburned cell has for its arrival time: a message is kept as useful only when no kept message
@@ -291,9 +291,9 @@ def _claim(neighbour, dep, slots):
 
 
 @njit(**_INLINE)
-def _next(cell, k, ref, t, strict, rows, cols, n_moves, tables, slots):
-    """(earliest departure after ``t``, or at ``t`` unless ``strict``, toward an unburned neighbour
-    (inf if none), last departure of all (-inf if the cell has no open move)) of ``cell``, of class ``k``."""
+def _next(cell, k, ref, t, rows, cols, n_moves, tables, slots):
+    """(earliest departure at or after ``t`` toward an unburned neighbour (inf if none), last departure
+    of all (-inf if the cell has no open move)) of ``cell``, of class ``k``."""
     row = cell // cols
     col = cell - row * cols
     useful = np.inf
@@ -304,7 +304,7 @@ def _next(cell, k, ref, t, strict, rows, cols, n_moves, tables, slots):
             dep = _departure(i, k, ref, tables)
             if dep > last:
                 last = dep
-            if ((dep > t or (not strict and dep == t)) and dep < np.inf and _unburned(slots[neighbour])
+            if (dep >= t and dep < np.inf and _unburned(slots[neighbour])
                     and _claim(neighbour, dep, slots) and dep < useful):  # fmt: skip
                 useful = dep
     return useful, last
@@ -377,14 +377,8 @@ def ignite(cell, t, rows, cols, n_moves, slots, classes, tables, heap, smoulder,
     slots[cell] = t
     counters[IGNITED] += 1
     k = classes[cell]
-    useful, last = _next(cell, k, t, t, False, rows, cols, n_moves, tables, slots)
+    useful, last = _next(cell, k, t, t, rows, cols, n_moves, tables, slots)
     _place(cell, k, t, useful, last, t, heap, smoulder, counters)
-
-
-@njit(**_INLINE)
-def _ignite_cell(cell, t, rows, cols, n_moves, slots, classes, tables, heap, smoulder, counters):
-    """``ignite`` for the igniter's orders (called from Python)."""
-    ignite(cell, t, rows, cols, n_moves, slots, classes, tables, heap, smoulder, counters)
 
 
 @njit(**_INLINE)
@@ -456,7 +450,7 @@ def _run_until_full(t_limit, at_least_one, rows, cols, n_moves, slots, classes, 
             _prefetch(tables[1], (h_cell[child] >> _CLASS_SHIFT) * n_moves)
         row = cell // cols
         col = cell - row * cols
-        # One pass: send the messages due at t, and find the next useful one (as _next, strict).
+        # One pass: send the messages due at t, and find the next useful one (as _next, but strictly after t).
         # Igniting a neighbour changes no other direction's neighbour.
         useful = np.inf
         last = -np.inf
@@ -590,7 +584,7 @@ def _change_rates(t_change, distances, old_tables, new_tables, rows, cols, n_mov
         cell = cells[j] & _CELL_MASK
         k = cells[j] >> _CLASS_SHIFT
         ref = _kept_ref(j)
-        useful, last = _next(cell, k, ref, t_change, False, rows, cols, n_moves, new_tables, slots)
+        useful, last = _next(cell, k, ref, t_change, rows, cols, n_moves, new_tables, slots)
         if useful == np.inf and last <= t_change and last > marks[ASH]:
             marks[ASH] = last  # its last message left at the change: Ash then
         _place(cell, k, ref, useful, last, t_change, heap, smoulder, counters)
@@ -663,7 +657,7 @@ def _compiled(n_moves: int) -> Front:
     @njit(**_JIT)
     def ignite_cell(cell, t, rows, cols, slots, classes, tables, heap, smoulder, counters):
         fingerprint  # noqa: B018 - a free variable: part of numba's cache key (see above)
-        _ignite_cell(cell, t, rows, cols, n_moves, slots, classes, tables, heap, smoulder, counters)
+        ignite(cell, t, rows, cols, n_moves, slots, classes, tables, heap, smoulder, counters)
 
     @njit(**_JIT)
     def run_events(t_limit, at_least_one, rows, cols, slots, classes, tables, heap, smoulder, counters, marks):

@@ -40,7 +40,7 @@ class CellSpaceState:
     force and the front (a heap and a list of smouldering cells, see ``_front``)."""
 
     __slots__ = (
-        "rows", "cols", "n_moves", "front", "landscape_rates", "weather_index", "slots", "classes",
+        "rows", "cols", "n_moves", "front", "landscape_rates", "slots", "classes",
         "tables", "heap", "smoulder", "counters", "marks", "clock",
     )  # fmt: skip
 
@@ -56,7 +56,6 @@ class CellSpaceState:
         self.landscape_rates = landscape_rates
         self.classes = landscape_rates.classes
         count = max(landscape_rates.class_count, 1)
-        self.weather_index = -1
         moves = self.n_moves
         # (the K move distances, rates, distances kept at the last change, their done bits, the time
         # of that change): no spread until the Rothermel model's first table comes.
@@ -136,6 +135,9 @@ class CellSpaceState:
     def ignite(self, cell: int, time_s: float) -> None:
         if not time_s >= 0.0:  # an entry's ref holds a time >= 0 or a kept row (_front._kept_row)
             raise InvalidInputError(f"ignition time: the atomic form's times start at 0 s, got {time_s!r}")
+        if not 0 <= cell < self.rows * self.cols:  # the compiled front does not check its indices
+            raise InvalidInputError(f"ignition cell: must be a row-major index in [0, {self.rows * self.cols}), "
+                                    f"got {cell!r}")  # fmt: skip
         if self.size + 1 > self.heap[0].shape[0] or self.counters[_front.SMOULDERING] + 1 > self.smoulder[0].shape[0]:
             self.make_room(-math.inf)
         self.front.ignite_cell(cell, time_s, self.rows, self.cols, self.slots, self.classes,
@@ -156,15 +158,13 @@ class CellSpaceState:
                 return sent, last
             self.make_room(last)
 
-    def change_weather(self, time_s: float, weather_index: int) -> None:
-        """The weather entry ``weather_index`` comes into force at ``time_s`` (spec eq. 5)."""
+    def change_weather(self, time_s: float, rates_mps: np.ndarray) -> None:
+        """The rates ``rates_mps`` (classes, K; m/s) of a weather entry, the inParam message's, come into
+        force at ``time_s`` (spec eq. 5)."""
         self.settle(time_s)
         table = self.landscape_rates
         burning = self.burning
-        if table.class_count:
-            rates = table.rates_mps[weather_index]
-        else:
-            rates = self.tables[1]
+        rates = rates_mps if table.class_count else self.tables[1]
         moves = self.n_moves
         new_tables = (table.distances_m, rates, np.empty((burning, moves)), np.zeros(burning, _done_bits(moves)),
                       float(time_s))  # fmt: skip
@@ -176,7 +176,6 @@ class CellSpaceState:
                                 self.heap, self.smoulder, np.empty(burning, np.int64), self.counters,
                                 self.marks)  # fmt: skip
         self.tables = new_tables
-        self.weather_index = weather_index
 
     def messages_sent(self, time_s: float) -> tuple[np.ndarray, np.ndarray, float]:
         """(cells, messages sent by ``time_s``) of the burning cells once settled at ``time_s`` (a time
@@ -234,14 +233,13 @@ def _entries(capacity: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 class ForestCellSpaceAtomic(Atomic):
     """The spec's ForestCellSpace atomic model (X = {ignite, inParam}, Y empty)."""
 
-    __slots__ = ("cols",)
+    __slots__ = ()
     ignite = InPort(IgnitionOrder)
     in_param = InPort(RatesTable, name="inParam")
 
     def __init__(self, scenario: Scenario, landscape_rates: LandscapeRates,
                  precision: TimePrecision = TimePrecision.FLOAT64, name: str = "forest_cell_space") -> None:  # fmt: skip
         super().__init__(name, CellSpaceState(scenario, landscape_rates, precision))
-        self.cols = scenario.grid.cols
 
     # ``s.clock`` is the simulator's time of the model's last transition, which it adds ``ta`` to; the
     # front's events keep their exact times. ``step_toward`` lands the next one on its time even when
@@ -278,7 +276,7 @@ class ForestCellSpaceAtomic(Atomic):
         # ``components._Schedule``), which the front uses; clock + e may be off in the last bit.
         s.clock += e
         for table in x.get(ForestCellSpaceAtomic.in_param, ()):
-            s.change_weather(table.time_s, table.weather_index)
+            s.change_weather(table.time_s, table.rates_mps)
             s.clock = table.time_s
         for order in x.get(ForestCellSpaceAtomic.ignite, ()):
             for cell in sorted(order.cells):

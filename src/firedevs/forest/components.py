@@ -6,6 +6,8 @@ from __future__ import annotations
 import dataclasses
 from typing import Any
 
+import numpy as np
+
 from firedevs.devs import INFINITY, Atomic, InPort, Inputs, OutPort, Outputs, step_toward
 from firedevs.forest.rates import LandscapeRates
 from firedevs.forest.scenario import Scenario
@@ -38,7 +40,7 @@ class RatesTable:
 
     time_s: float
     weather_index: int
-    rates_mps: Any
+    rates_mps: np.ndarray
 
 
 class _Schedule(Atomic):

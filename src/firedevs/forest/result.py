@@ -58,6 +58,7 @@ class FireResult:
     build_s: float
     peak_rss_mib: float
     model_bytes: int | None
+    compile_s: float = 0.0  # numba's one-off compilation (or loading from its disk cache), not in wall_s
 
     def __post_init__(self) -> None:
         shape = (self.scenario.grid.rows, self.scenario.grid.cols)

@@ -182,6 +182,7 @@ def _run(scenario: Scenario, form: Form, precision: TimePrecision, progress: Pro
         wall_s=finished - started - (compiled - built),
         simulate_s=finished - compiled,
         build_s=built - started,
+        compile_s=compiled - built,
         peak_rss_mib=resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0,
         model_bytes=None,
     )
