@@ -448,8 +448,8 @@ def format_table(result: FireResult) -> str:
         f"{'end time':<16}{_seconds_text(result.end_time_s)} s",
         f"{'cells ignited':<16}{result.ignited_cells} of {scenario.cells}",
         f"{'wall time':<16}{result.wall_s:.3f} s (build {result.build_s:.3f} s, simulation {result.simulate_s:.3f} s)",
-        *([f"{'compilation':<16}{result.compile_s:.3f} s (numba's, or loading it from its disk cache; not in the wall time)"]
-          if result.compile_s >= 0.001 else []),  # fmt: skip
+        *([f"{'compilation':<16}{result.compile_s:.3f} s (numba's, or loading it from its disk cache; "
+           "not in the wall time)"] if result.compile_s >= 0.001 else []),  # fmt: skip
         f"{'peak memory':<16}{result.peak_rss_mib:.1f} MiB (process peak RSS)",
     ]
     if per_cell is not None:
