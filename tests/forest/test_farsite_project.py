@@ -5,6 +5,7 @@ what is warned about, per-entry moistures in the rates, the TOML form, and bad i
 from __future__ import annotations
 
 import io
+import json
 import re
 from pathlib import Path
 
@@ -153,6 +154,19 @@ def test_cli_runs_a_project_and_warns(tmp_path: Path, capsys: pytest.CaptureFixt
     assert code == 0, captured.err
     assert "firedevs: warning:" in captured.err and "acceleration" in captured.err
     assert (out / "arrival_time.asc").is_file() and (out / "perimeters.geojson").is_file()
+
+
+def test_compare_warns_of_a_project_file_as_run_does(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """A scenario file with a [farsite] table gives `compare` the project's warnings too: it loaded the
+    scenario without them, so what firedevs does not model went unsaid (found by review)."""
+    project(tmp_path, extra="FARSITE_ACCELERATION_ON: 1\n")
+    toml = tmp_path / "fire.toml"
+    toml.write_text('name = "tiny"\n[farsite]\ninput = "project.input"\nlcp = "land.lcp"\nignition = "ignition.shp"\n')
+    code = main(["compare", str(toml), "--json"])
+    captured = capsys.readouterr()
+    assert code == 0, captured.err
+    assert "firedevs: warning:" in captured.err and "acceleration" in captured.err
+    assert json.loads(captured.out)["identical"] is True
 
 
 @pytest.mark.parametrize(

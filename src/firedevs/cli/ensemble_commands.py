@@ -54,9 +54,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def _ensemble(args: argparse.Namespace) -> int:
-    from firedevs.cli.forest_commands import with_neighbourhood
+    from firedevs.cli.forest_commands import load_and_warn, warn
     from firedevs.ensemble import EnsembleError, EnsemblePlan, checkpoint_dir, run_ensemble
-    from firedevs.forest.scenario import Form, load_scenario
+    from firedevs.forest.scenario import Form
 
     if args.scheduler is not None and args.workers is not None:
         raise EnsembleError("--workers: sets the size of a local cluster; an existing one (--scheduler) has its own")
@@ -65,12 +65,11 @@ def _ensemble(args: argparse.Namespace) -> int:
     # The plan first: bad numbers are refused before the scenario's landscape is read.
     until = args.until
     plan_check = EnsemblePlan(args.runs, args.seed, until, args.batch)
-    scenario = with_neighbourhood(load_scenario(args.scenario), args.neighbourhood)
+    scenario = load_and_warn(args.scenario, args.neighbourhood)
     check_memory(scenario, Form.ATOMIC, available_memory_bytes())  # one run at least, on one worker
     plan = EnsemblePlan(plan_check.runs, plan_check.seed, until if until is not None else scenario.until_s, args.batch)
     if scenario.ensemble is None or scenario.ensemble.ignition is None:  # else every run draws its own, at 0 s
-        for warning in scenario.unlit_ignitions(plan.until_s):
-            print(f"firedevs: warning: {warning}", file=sys.stderr)
+        warn(scenario.unlit_ignitions(plan.until_s))
     out_dir = args.out if args.out is not None else DEFAULT_OUT_ROOT / f"{scenario.name}-ensemble"
     workers = _default_workers() if args.workers is None else args.workers
     try:

@@ -9,6 +9,7 @@ import json
 import math
 import sys
 import tempfile
+from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -115,8 +116,7 @@ def _run(args: argparse.Namespace) -> int:
     from firedevs.forest.run import simulate
 
     scenario, warnings = _run_scenario(args)
-    for warning in (*warnings, *scenario.unlit_ignitions()):
-        print(f"firedevs: warning: {warning}", file=sys.stderr)
+    warn((*warnings, *scenario.unlit_ignitions()))
     out_dir = args.out if args.out is not None else DEFAULT_OUT_ROOT / f"{scenario.name}-{args.form.value}"
     check_output_dir(out_dir)  # refuse now, not after a long simulation
     check_memory(scenario, args.form, available_memory_bytes())
@@ -135,6 +135,20 @@ def _run(args: argparse.Namespace) -> int:
         for path in paths:
             print(f"  {path.name:<{width}}  {describe_output(path.name)}")
     return 0
+
+
+def warn(warnings: Iterable[str]) -> None:
+    """Print each warning on stderr, as every command does."""
+    for warning in warnings:
+        print(f"firedevs: warning: {warning}", file=sys.stderr)
+
+
+def load_and_warn(source: str | Path, neighbourhood: Neighbourhood | None) -> Scenario:
+    """The scenario `source` names, in `neighbourhood` (None: its own), after printing what a FARSITE
+    project in it does not model (`load_scenario_with_warnings`)."""
+    scenario, warnings = load_scenario_with_warnings(source)
+    warn(warnings)
+    return with_neighbourhood(scenario, neighbourhood)
 
 
 def _run_scenario(args: argparse.Namespace) -> tuple[Scenario, tuple[str, ...]]:
@@ -192,7 +206,7 @@ def _ratio(numerator: float | None, denominator: float | None) -> float | None:
 
 def _compare(args: argparse.Namespace) -> int:
     # A bad scenario or page path fails here, before any worker starts.
-    scenario = with_neighbourhood(load_scenario(args.scenario), args.neighbourhood)
+    scenario = load_and_warn(args.scenario, args.neighbourhood)
     check_memory(scenario, Form.COUPLED, available_memory_bytes())  # the larger of the two
     if args.view is not None:
         from firedevs.view.report import check_page_path
