@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 from firedevs.cli import main
-from firedevs.forest.outputs import OutputError, check_output_dir
+from firedevs.forest.outputs import OutputError, check_output_dir, write_directory
 
 
 def test_a_parent_that_is_a_file_is_refused(tmp_path: Path) -> None:
@@ -74,8 +74,6 @@ def test_the_working_directory_is_refused_even_when_it_is_a_previous_output(
 def test_a_path_through_dot_dot_replaces_the_directory_it_names(tmp_path: Path) -> None:
     # x/old/sub/.. is x/old: its staging sibling must be made in x, not inside x/old/sub (whence it could
     # not be renamed once x/old had been set aside).
-    from firedevs.forest.outputs import write_directory
-
     old = tmp_path / "x" / "old"
     old.mkdir(parents=True)
     (old / "summary.json").write_text("{}")
@@ -108,3 +106,24 @@ def test_a_path_the_system_refuses_is_exit_2_without_a_traceback(tmp_path: Path,
         assert main(command) == 2
         error = capsys.readouterr().err
         assert error.startswith("firedevs: error: ") and "File name too long" in error and "Traceback" not in error
+
+
+def test_a_link_followed_by_dot_dot_is_resolved_as_the_system_does(tmp_path: Path, monkeypatch) -> None:
+    """``link/../out`` is ``out`` beside the link's target, for ``cd`` and ``mkdir`` alike. Catches a
+    check made on the system's path and a write made on the text's (``os.path.abspath`` drops
+    ``link/..``): it replaced the working directory's ``out`` and deleted a user's file in it."""
+    (tmp_path / "a" / "b").mkdir(parents=True)
+    work = tmp_path / "work"
+    (work / "out").mkdir(parents=True)
+    (work / "out" / "userdata.txt").write_text("precious")
+    (work / "link").symlink_to(tmp_path / "a" / "b")
+    monkeypatch.chdir(work)
+
+    def write_all(staging: Path) -> list[str]:
+        (staging / "summary.json").write_text("{}")
+        return ["summary.json"]
+
+    write_directory(Path("link/../out"), write_all)
+    assert (work / "out" / "userdata.txt").read_text() == "precious"
+    assert (tmp_path / "a" / "out" / "summary.json").is_file()
+    assert sorted(path.name for path in (tmp_path / "a").iterdir()) == ["b", "out"]  # no staging left

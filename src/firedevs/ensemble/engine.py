@@ -31,6 +31,7 @@ import numpy as np
 from firedevs import __version__
 from firedevs.ensemble.draws import RunInputs, draw_inputs, member_scenario
 from firedevs.ensemble.sums import EnsembleError, PartialSums, arrival_bin_edges, merge_all
+from firedevs.forest.outputs import output_location
 from firedevs.forest.scenario import Form, Scenario, scenario_to_toml
 
 #: How long (s) a client waits for a scheduler before it gives up: an unreachable address fails fast.
@@ -133,7 +134,8 @@ def manifest(scenario: Scenario, plan: EnsemblePlan) -> dict[str, object]:
 
 def checkpoint_dir(out_dir: Path) -> Path:
     """Where the finished batches of the ensemble whose outputs go to `out_dir` are kept meanwhile."""
-    return out_dir.parent / f".{out_dir.name}.ensemble"
+    location = output_location(out_dir)  # beside the place the outputs go, as the system resolves it
+    return location.parent / f".{location.name}.ensemble"
 
 
 def _write_atomically(path: Path, write: Callable[[io.BufferedWriter], None]) -> None:

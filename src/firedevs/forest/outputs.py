@@ -106,7 +106,7 @@ def write_directory(out_dir: Path, write_all: Callable[[Path], list[str]]) -> li
     """
     shown = Path(out_dir)
     check_output_dir(shown)
-    out_dir = Path(os.path.abspath(shown))  # "x/.." is x's parent, whose sibling the staging must be
+    out_dir = output_location(shown)
     created_parents = _make_parents(out_dir.parent)
     staging: Path | None = None
     try:
@@ -157,28 +157,40 @@ def _umask() -> int:
     return mask
 
 
+def output_location(out_dir: Path) -> Path:
+    """The absolute path `out_dir` names, as the system resolves it: its parent through the file system
+    (a symbolic link followed by ``..`` leads to the link target's parent, as ``cd`` and ``mkdir`` go), its
+    last name kept as given, so that the staging sibling, the checks and the rename all act on one place."""
+    out_dir = Path(out_dir)
+    if out_dir.name in ("", ".."):  # "/" or "x/..": no last name of its own to keep
+        return Path(os.path.realpath(out_dir))
+    return Path(os.path.realpath(out_dir.parent)) / out_dir.name
+
+
 def check_output_dir(out_dir: Path) -> None:
     """Raise an `OutputError` unless `write_outputs` may write `out_dir` (missing, empty or a previous output)
     and stage it beside itself: its nearest existing ancestor must be a directory one may write into."""
-    location = Path(os.path.abspath(out_dir))  # ".." and "." resolved, as the staging sibling needs
+    # A symbolic link on the way that leads nowhere would only fail once the run is over.
+    given = Path(os.path.abspath(out_dir))
+    for step in (given, *given.parents):
+        if step.is_symlink() and not step.exists():
+            raise OutputError(f"cannot write output directory {str(out_dir)!r}: {str(step)!r} is a symbolic "
+                              "link that leads nowhere (broken, or a loop)")  # fmt: skip
+    location = output_location(out_dir)
     working, real = Path(os.path.realpath(Path.cwd())), Path(os.path.realpath(location))  # no error on a loop
     if location.parent == location or real == working or real in working.parents:
         # It would be renamed aside and replaced while the process stands in it (EBUSY), or be a root.
         raise OutputError(f"output directory {str(out_dir)!r} is the working directory or holds it; choose another --out")
-    out_dir = Path(out_dir)
-    if out_dir.exists():
-        if not out_dir.is_dir():
+    if location.exists():
+        if not location.is_dir():
             raise OutputError(f"output directory {str(out_dir)!r} exists and is not a directory")
-        if any(out_dir.iterdir()) and not (out_dir / SUMMARY_FILE).is_file():
+        if any(location.iterdir()) and not (location / SUMMARY_FILE).is_file():
             raise OutputError(f"output directory {str(out_dir)!r} is not empty and holds no {SUMMARY_FILE}, so it "
                               "is not a previous firedevs output; choose another --out or empty it")  # fmt: skip
     # The files are staged in a sibling of out_dir, made (with any missing parents) in its nearest existing
-    # ancestor; a symbolic link on the way that leads nowhere would only fail once the run is over.
+    # ancestor.
     ancestor = location
     while not ancestor.exists():
-        if ancestor.is_symlink():
-            raise OutputError(f"cannot write output directory {str(out_dir)!r}: {str(ancestor)!r} is a symbolic "
-                              "link that leads nowhere (broken, or a loop)")  # fmt: skip
         ancestor = ancestor.parent
     if ancestor == location:
         ancestor = location.parent
