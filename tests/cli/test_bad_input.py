@@ -53,6 +53,11 @@ def test_memory_lower_bounds_refuse_only_beyond_the_memory_given() -> None:
             check_memory(scenario, form, None)  # unknown: nothing to check
             with pytest.raises(InvalidInputError, match=rf"3,600 cells in the {form.value} form.* need at least"):
                 check_memory(scenario, form, needed - 1)
+    # An ensemble's runs keep no report-time maps: they do not count (they refused a grid the runs fit).
+    bare = int(with_maps.cells * MIN_BYTES_PER_CELL[Form.ATOMIC])
+    check_memory(with_maps, Form.ATOMIC, bare, report_maps=False)
+    with pytest.raises(InvalidInputError):
+        check_memory(with_maps, Form.ATOMIC, bare)
 
 
 def test_a_grid_beyond_this_machines_memory_is_refused_before_building(
@@ -95,3 +100,20 @@ def test_dead_moisture_without_a_farsite_project_is_refused(
     assert main(["run", "paper-60", "--dead-moisture", value, "--out", str(tmp_path / "out")]) == 2
     assert "--dead-moisture: only with --farsite" in capsys.readouterr().err
     assert not (tmp_path / "out").exists()
+
+
+def test_a_cgroups_reclaimable_cache_counts_as_available(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """In a cgroup v2 container memory.current counts the page cache (rasters read, outputs written), which
+    the kernel reclaims first: catches a check that refuses a run whose memory is only cache. The files
+    are a cgroup's, written here (this machine has no memory limit of its own)."""
+    from firedevs.cli import _memory
+
+    monkeypatch.setattr(_memory, "_MEMINFO", tmp_path / "no-meminfo")
+    cgroup = tmp_path / "cgroup"
+    cgroup.mkdir()
+    (cgroup / "memory.max").write_text("2147483648\n")
+    (cgroup / "memory.current").write_text("2040109465\n")
+    monkeypatch.setattr(_memory, "_CGROUP", cgroup)
+    assert _memory.available_memory_bytes() == 2147483648 - 2040109465  # no memory.stat: all of it is used
+    (cgroup / "memory.stat").write_text("anon 540109465\nfile 1500000000\ninactive_file 1400000000\n")
+    assert _memory.available_memory_bytes() == 2147483648 - (2040109465 - 1400000000)

@@ -62,7 +62,8 @@ def test_an_unreachable_scheduler_is_a_clear_error_without_a_hang(tmp_path, caps
     (["--runs", "0"], "--runs: must be an integer >= 1, got 0"),
     (["--runs", "-3"], "--runs: must be an integer >= 1, got -3"),
     (["--runs", "2", "--batch", "0"], "--batch: must be an integer >= 1, got 0"),
-    (["--runs", "2", "--until", "-5"], "--until: must be a finite number of seconds > 0"),
+    (["--runs", "2", "--until", "-5"], "--until: must be a number of seconds > 0 and < 1e+10"),
+    (["--runs", "2", "--until", "2e10"], "--until: must be a number of seconds > 0 and < 1e+10"),  # was a worker's
     (["--runs", "2", "--workers", "0"], "--workers: must be an integer >= 1, got 0"),
 ])  # fmt: skip
 def test_bad_numbers_exit_2(tmp_path, capsys, arguments, message) -> None:

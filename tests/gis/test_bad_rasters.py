@@ -39,7 +39,7 @@ def test_the_steepest_accepted_percent_slope_is_below_90_degrees(tmp_path: Path)
     assert 89.99 < degrees[0] < 90.0
 
 
-@pytest.mark.parametrize(("value", "shown"), [(np.inf, "inf"), (1e20, r"1e\+20")])
+@pytest.mark.parametrize(("value", "shown"), [(np.inf, "inf"), (1e20, r"1e\+20"), (16_777_216.0, "16777216")])  # 2^24, exact in float32
 def test_float_fuel_codes_beyond_integers_are_named_as_they_are(tmp_path: Path, value: float, shown: str) -> None:
     # Were converted to int32 first and reported as code -2147483648.
     fuel = np.where(DIAGONAL, value, 1.0).astype(np.float32)
@@ -83,3 +83,10 @@ def test_a_raster_too_large_for_a_landscape_is_refused_before_it_is_read(tmp_pat
     layers = write_layers(tmp_path / "small", np.ones(SHAPE, np.int16))
     with pytest.raises(DataFileError, match=rf"fuel layer '{path}': 50,000 x 50,000 cells, more than the 2,147,483,647"):
         read_geotiff_landscape(path, layers["slope"], layers["aspect"], SlopeUnits.DEGREES)
+
+
+def test_a_large_integer_fuel_code_is_named_in_full(tmp_path: Path) -> None:
+    # Printed with %g it lost its digits: 123456789 read as "1.23457e+08".
+    fuel = np.where(DIAGONAL, 123_456_789, 1).astype(np.int32)
+    with pytest.raises(DataFileError, match=r"not a fuel model \(codes 123456789;"):
+        _read(write_layers(tmp_path, fuel))

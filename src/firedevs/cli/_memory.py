@@ -21,8 +21,9 @@ _KIB = 1024
 
 
 def available_memory_bytes() -> int | None:
-    """The memory this process may still take: Linux's MemAvailable, or the cgroup's limit left if smaller;
-    None where neither is known (another system)."""
+    """The memory this process may still take: Linux's MemAvailable, or the cgroup's limit left if smaller
+    (its use less the page cache the kernel would reclaim first, memory.stat's inactive_file, as
+    `docker stats` counts it); None where neither is known (another system)."""
     found = []
     try:
         for line in _MEMINFO.read_text().splitlines():
@@ -33,10 +34,23 @@ def available_memory_bytes() -> int | None:
     try:
         limit = (_CGROUP / "memory.max").read_text().strip()
         if limit != "max":
-            found.append(int(limit) - int((_CGROUP / "memory.current").read_text()))
+            used = int((_CGROUP / "memory.current").read_text()) - _reclaimable_cache_bytes()
+            found.append(int(limit) - max(used, 0))
     except (OSError, ValueError):
         pass
     return min(found) if found else None
+
+
+def _reclaimable_cache_bytes() -> int:
+    """The cgroup's inactive page cache (memory.stat), 0 where it is not told."""
+    try:
+        for line in (_CGROUP / "memory.stat").read_text().splitlines():
+            name, _, value = line.partition(" ")
+            if name == "inactive_file":
+                return int(value)
+    except (OSError, ValueError):
+        pass
+    return 0
 
 
 def require_memory(needed_bytes: float, available_bytes: int | None, what: str, advice: str) -> None:
@@ -54,15 +68,17 @@ def _size(size_bytes: float) -> str:
     return f"{size_bytes / _KIB:,.1f} KiB"
 
 
-def check_memory(scenario: Scenario, form: Form, available_bytes: int | None) -> None:
+def check_memory(scenario: Scenario, form: Form, available_bytes: int | None, *, report_maps: bool = True) -> None:
     """Raise an `InvalidInputError` when even the least memory `form` takes on `scenario`'s grid exceeds
-    `available_bytes` (None: unknown, nothing is checked)."""
+    `available_bytes` (None: unknown, nothing is checked); `report_maps`: the run keeps its report-time maps
+    (an ensemble's runs keep none)."""
     grid = scenario.grid
     # The run also keeps a map of the cells' phases (one byte per cell) for each report time.
-    per_cell = MIN_BYTES_PER_CELL[form] + len(scenario.report_times_s)
-    maps = f" and {len(scenario.report_times_s):,} report-time maps" if scenario.report_times_s else ""
+    report_times = scenario.report_times_s if report_maps else ()
+    per_cell = MIN_BYTES_PER_CELL[form] + len(report_times)
+    maps = f" and {len(report_times):,} report-time maps" if report_times else ""
     require_memory(scenario.cells * per_cell, available_bytes,
                    f"scenario {scenario.name!r}: {grid.rows:,} x {grid.cols:,} = {scenario.cells:,} cells in the "
                    f"{form.value} form{maps} ({per_cell:g} B/cell)",
                    "use a smaller grid" + (" or the atomic form" if form is Form.COUPLED else "")
-                   + (" or fewer report times" if scenario.report_times_s else ""))  # fmt: skip
+                   + (" or fewer report times" if report_times else ""))  # fmt: skip

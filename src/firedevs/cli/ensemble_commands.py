@@ -4,7 +4,6 @@ reduced to burn probability and arrival-time statistics (docs/ensemble.md)."""
 from __future__ import annotations
 
 import argparse
-import math
 import os
 import sys
 from pathlib import Path
@@ -60,13 +59,12 @@ def _ensemble(args: argparse.Namespace) -> int:
 
     if args.scheduler is not None and args.workers is not None:
         raise EnsembleError("--workers: sets the size of a local cluster; an existing one (--scheduler) has its own")
-    if args.until is not None and not math.isfinite(args.until):
-        raise EnsembleError(f"--until: must be a finite number of seconds > 0, got {args.until}")
     # The plan first: bad numbers are refused before the scenario's landscape is read.
     until = args.until
     plan_check = EnsemblePlan(args.runs, args.seed, until, args.batch)
     scenario = load_and_warn(args.scenario, args.neighbourhood)
-    check_memory(scenario, Form.ATOMIC, available_memory_bytes())  # one run at least, on one worker
+    # One run at least, on one worker; its scenario keeps no report-time maps (member_scenario).
+    check_memory(scenario, Form.ATOMIC, available_memory_bytes(), report_maps=False)
     plan = EnsemblePlan(plan_check.runs, plan_check.seed, until if until is not None else scenario.until_s, args.batch)
     if scenario.ensemble is None or scenario.ensemble.ignition is None:  # else every run draws its own, at 0 s
         warn(scenario.unlit_ignitions(plan.until_s))

@@ -32,7 +32,7 @@ from firedevs import __version__
 from firedevs.ensemble.draws import RunInputs, draw_inputs, member_scenario
 from firedevs.ensemble.sums import EnsembleError, PartialSums, arrival_bin_edges, merge_all
 from firedevs.forest.outputs import output_location
-from firedevs.forest.scenario import Form, Scenario, scenario_to_toml
+from firedevs.forest.scenario import MAX_TIME_S, Form, Scenario, scenario_to_toml
 
 #: How long (s) a client waits for a scheduler before it gives up: an unreachable address fails fast.
 CONNECT_TIMEOUT_S = 5
@@ -59,8 +59,9 @@ class EnsemblePlan:
             raise EnsembleError(f"--runs: must be at most {MAX_RUNS:,}, got {self.runs:,}")
         if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
             raise EnsembleError(f"--seed: must be an integer >= 0, got {self.seed!r}")
-        if self.until_s is not None and not (math.isfinite(self.until_s) and self.until_s > 0.0):
-            raise EnsembleError(f"--until: must be a finite number of seconds > 0, got {self.until_s!r}")
+        if self.until_s is not None and not (math.isfinite(self.until_s) and 0.0 < self.until_s < MAX_TIME_S):
+            raise EnsembleError(f"--until: must be a number of seconds > 0 and < {MAX_TIME_S:g} (a scenario's "
+                                f"times' bound), got {self.until_s!r}")  # fmt: skip
         if isinstance(self.batch_size, bool) or not isinstance(self.batch_size, int) or self.batch_size < 1:
             raise EnsembleError(f"--batch: must be an integer >= 1, got {self.batch_size!r}")
 

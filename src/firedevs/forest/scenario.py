@@ -162,7 +162,7 @@ MAX_WIND_MPS = 150.0
 _MIN_CELL_SIZE_M = 1.0e-3
 # No fire lasts 300 years (10^10 s); the outputs write times in minutes to thousandths (gis/_ascii.py),
 # which float64 holds exactly up to about 10^12 minutes.
-_MAX_TIME_S = 1.0e10
+MAX_TIME_S = 1.0e10
 # Each report time is a PNG map and a snapshot in memory: more than a year of hourly maps is no report.
 _MAX_REPORT_TIMES = 10_000
 
@@ -226,7 +226,7 @@ class Scenario:
         nonflammable = _cells(self.nonflammable, grid)
         _set(self, "nonflammable", nonflammable)
         _set(self, "ignitions", _ignitions(self.ignitions, grid, frozenset(nonflammable), self.landscape))
-        until = None if self.until_s is None else _real("[run] until_s", self.until_s, above=0.0, below=_MAX_TIME_S)
+        until = None if self.until_s is None else _real("[run] until_s", self.until_s, above=0.0, below=MAX_TIME_S)
         _set(self, "until_s", until)
         _set(self, "report_times_s", _report_times(self.report_times_s, until))
         if self.length_to_breadth is not None:
@@ -416,7 +416,7 @@ def _weather(entries: object) -> tuple[WeatherEntry, ...]:
     stream = []
     for number, entry in enumerate(_entries("[[weather]]", entries, WeatherEntry), start=1):
         where = f"[[weather]] {number}"
-        time = _real(f"{where}: time_s", entry.time_s, low=0.0, below=_MAX_TIME_S)
+        time = _real(f"{where}: time_s", entry.time_s, low=0.0, below=MAX_TIME_S)
         if number == 1 and time != 0.0:
             fail(f"{where}: time_s", f"the first weather entry must be at time 0 (the weather in force when "
                                      f"the fire starts), got {time:g}")  # fmt: skip
@@ -471,7 +471,7 @@ def _ignitions(
             fail(where, f"cell (row {row}, col {col}) is nonflammable in the landscape's fuel layer (code "
                         f"{int(landscape.fuel[row, col])}: no data or nonburnable) and cannot be ignited")  # fmt: skip
         ignitions.append(Ignition(row=row, col=col, time_s=_real(f"{where}: time_s", entry.time_s, low=0.0,
-                                                                 below=_MAX_TIME_S)))  # fmt: skip
+                                                                 below=MAX_TIME_S)))  # fmt: skip
     if not ignitions:
         fail("[[ignition]]", "at least one ignition is required")
     return tuple(ignitions)
@@ -485,7 +485,7 @@ def _report_times(times: object, until_s: float | None) -> tuple[float, ...]:
     for number, value in enumerate(times, start=1):
         if number > _MAX_REPORT_TIMES:
             fail(where, f"at most {_MAX_REPORT_TIMES:,} report times (each is a map), got more")
-        time = _real(f"{where} {number}", value, low=0.0, below=_MAX_TIME_S)
+        time = _real(f"{where} {number}", value, low=0.0, below=MAX_TIME_S)
         if checked and time <= checked[-1]:
             fail(f"{where} {number}", f"{time:g} is not after the previous {checked[-1]:g}; report times "
                                       "must be sorted and unique")  # fmt: skip

@@ -191,7 +191,10 @@ def _fuel_codes(layer: _Layer, nodata: np.ndarray) -> np.ndarray:
     unknown = ~np.isin(values, _KNOWN_FUEL_CODES) & ~nodata
     if np.any(unknown):
         codes = np.unique(values[unknown])
-        listed = ", ".join(f"{code:g}" for code in codes[:10].tolist()) + (", ..." if codes.size > 10 else "")
+        # Whole codes in full (123456789, not 1.23457e+08), others (inf, 1e20) as floats.
+        shown = [f"{code:.0f}" if math.isfinite(code) and abs(code) < 2**53 else f"{code:g}"
+                 for code in codes[:10].tolist()]  # fmt: skip
+        listed = ", ".join(shown) + (", ..." if codes.size > 10 else "")
         raise DataFileError(f"{where}: {_count_and_first(unknown, layer.transform)} not a fuel model (codes "
                             f"{listed}; known: {known_fuel_codes()})")  # fmt: skip
     if values.dtype.kind == "f":
