@@ -158,7 +158,8 @@ def _run_rothermel(args: argparse.Namespace) -> int:
         fraction = row["ros_mps"] / report["ros_max_mps"] if report["ros_max_mps"] > 0.0 else 0.0
         percent = float(units.fraction_to_percent(fraction))
         # Near extinction a delay has 17 or more digits before the point: in exponent form it keeps to its column.
-        delay = "inf" if row["delay_s"] is None else f"{row['delay_s']:.2f}" if row["delay_s"] < 1e12 else f"{row['delay_s']:.6e}"
+        delay_s = row["delay_s"]
+        delay = "inf" if delay_s is None else f"{delay_s:.2f}" if delay_s < 1e12 else f"{delay_s:.6e}"
         print(f"{row['compass']:<9}{row['bearing_deg']:>8.2f}{row['theta_deg']:>12.1f}{row['distance_m']:>13.4f}"
               f"{row['ros_mps']:>12.4f}{percent:>10.2f}{delay:>20}")  # fmt: skip
     return 0

@@ -56,7 +56,8 @@ def weighted_moisture(weights: ArrayLike, moisture: ArrayLike) -> Array:
     exactly its moisture of extinction damp to about 1e-16 instead of 0 (eq. 29), and spread at 1e-18 m/s.
     """
     weights = np.asarray(weights, dtype=float)
-    moisture = np.broadcast_to(np.asarray(moisture, dtype=float), np.broadcast_shapes(np.shape(moisture), weights.shape))
+    moisture = np.asarray(moisture, dtype=float)
+    moisture = np.broadcast_to(moisture, np.broadcast_shapes(moisture.shape, weights.shape))
     weights = np.broadcast_to(weights, moisture.shape)
     heaviest = np.take_along_axis(moisture, np.argmax(weights, axis=-1)[..., None], axis=-1)
     deviation = np.where(weights > 0.0, moisture - heaviest, 0.0)
