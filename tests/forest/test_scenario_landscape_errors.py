@@ -10,31 +10,11 @@ from rasterio.crs import CRS
 
 from firedevs.errors import ScenarioError
 from firedevs.forest.scenario import load_scenario
+from tests.forest.scenario_files import on_the_map
 from tests.gis.rasters import write_layers, write_tif
 
-SCENARIO = """name = "weights"
-[landscape]
-fuel = "fuel.tif"
-slope = "slope.tif"
-aspect = "aspect.tif"
-slope_units = "degrees"
-[moisture]
-dead_1h = 0.06
-dead_10h = 0.07
-dead_100h = 0.08
-live_herb = 0.6
-live_woody = 0.9
-[[weather]]
-time_s = 0.0
-wind_speed_mps = 2.0
-wind_from_deg = 270.0
-[[ignition]]
-row = 2
-col = 2
-time_s = 0.0
-[ensemble.ignition]
-raster = "weights.tif"
-"""
+# tests/gis/rasters.py's 4 x 5 landscape with ignition weights from a raster beside it.
+SCENARIO = on_the_map(run='[ensemble.ignition]\nraster = "weights.tif"\n')
 
 
 @pytest.mark.parametrize("crs", [CRS.from_epsg(32614), None])
