@@ -22,7 +22,6 @@ from firedevs.forest.scenario import (
     Ignition,
     InputSpread,
     Scenario,
-    WeatherEntry,
 )
 
 _FULL_TURN_DEG = 360.0
